@@ -27,6 +27,7 @@ nlohmann::json infoToJson(const ModelInfo& i) {
                 {"learning_rate", i.train.learning_rate},     {"ema_decay", i.train.ema_decay},
                 {"cond_dropout", i.train.cond_dropout},       {"inpaint_prob", i.train.inpaint_prob},
                 {"max_inpaint", i.train.max_inpaint},         {"inpaint_style", "pause"},
+                {"pause_both", i.train.pause_both},
                 {"seed", i.train.seed}};
   j["schedule"] = "cosine";
   j["normalizer"] = {{"offset", std::vector<double>(i.normalizer.offset.data(), i.normalizer.offset.data() + 7)},
@@ -62,6 +63,7 @@ ModelInfo infoFromJson(const nlohmann::json& j) {
   i.train.cond_dropout = t.at("cond_dropout").get<double>();
   i.train.inpaint_prob = t.at("inpaint_prob").get<double>();
   i.train.max_inpaint = t.at("max_inpaint").get<int>();
+  i.train.pause_both = t.value("pause_both", 0.0);  // absent in checkpoints written before the option
   if (t.at("inpaint_style").get<std::string>() != "pause") throw std::invalid_argument("unknown inpaint_style");
   i.train.seed = t.at("seed").get<std::uint64_t>();
   const auto off = j.at("normalizer").at("offset").get<std::vector<double>>();

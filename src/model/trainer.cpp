@@ -90,9 +90,10 @@ TrainingData prepareTrainingData(const data::Dataset& ds, const Normalizer& norm
   return {x, rewards, discounts, scale, reward == scene::RewardType::Dense};
 }
 
-// Paths of the batch, some with a pause at one end. Source state index u(t) along the stored
-// line: start pause of s states: u = max(0, t - (s - 1)) (L - 1) / (L - s); goal pause of g
-// states: u = min(L - 1, t (L - 1) / (L - g)). States between stored ones are interpolated
+// Paths of the batch, some with a pause at one end or both. Source state index u(t) along the
+// stored line: start pause of s states: u = max(0, t - (s - 1)) (L - 1) / (L - s); goal pause of
+// g states: u = min(L - 1, t (L - 1) / (L - g)); both: u = (t - (s - 1)) (L - 1) / (L - s - g + 1),
+// clamped to [0, L - 1]. States between stored ones are interpolated
 // (positions exactly, quaternions by normalised lerp of neighbours a few degrees apart), and so
 // are the rewards (dense linearly, sparse by the worse neighbour), from which the condition
 // (the scaled discounted return of the paused path) is recomputed.
@@ -110,7 +111,9 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const Traini
   const double last = static_cast<double>(L - 1);
   const torch::Tensor u_start = ((t - (sf - 1)) * last / (static_cast<double>(L) - sf)).clamp(0.0, last);
   const torch::Tensor u_goal = (t * last / (static_cast<double>(L) - gf)).clamp(0.0, last);
-  const torch::Tensor u = torch::where(start_pause, u_start, torch::where(goal_pause, u_goal, t));
+  const torch::Tensor u_both = ((t - (sf - 1)) * last / (static_cast<double>(L) + 1 - sf - gf)).clamp(0.0, last);
+  const torch::Tensor u = torch::where(start_pause & goal_pause, u_both,
+                                       torch::where(start_pause, u_start, torch::where(goal_pause, u_goal, t)));
   const torch::Tensor i0 = u.floor().to(torch::kLong).clamp(0, L - 1);
   const torch::Tensor i1 = (i0 + 1).clamp_max(L - 1);
   const torch::Tensor f = u - i0.to(torch::kFloat32);
@@ -172,6 +175,7 @@ void checkOptions(const TrainOptions& o) {
   if (o.train.cond_dropout < 0 || o.train.cond_dropout > 1) bad("--cond-dropout must be in [0, 1]");
   if (o.train.inpaint_prob < 0 || o.train.inpaint_prob > 1) bad("--inpaint-prob must be in [0, 1]");
   if (o.train.max_inpaint < 1) bad("--max-inpaint must be >= 1");
+  if (o.train.pause_both < 0 || o.train.pause_both > 1) bad("--pause-both must be in [0, 1]");
   if (o.checkpoint_every < 1) bad("--checkpoint-every must be >= 1");
   if (o.snapshot_every < 0 || (o.snapshot_every > 0 && o.snapshot_every % o.checkpoint_every != 0)) {
     bad("--snapshot-every must be a multiple of --checkpoint-every (" + std::to_string(o.checkpoint_every) + ")");
@@ -313,12 +317,16 @@ TrainReport train(const TrainOptions& o) {
     const torch::Tensor keep = (torch::rand({B, 1}, gen) >= info.train.cond_dropout).to(torch::kFloat32);
     // A fraction of the batch is trained with a known end: the path pauses at its start for s
     // states or at its goal for g states (the line re-spaced over the other states), as the
-    // sampler pins repeated start and goal states; the paused states are marked known.
+    // sampler pins repeated start and goal states; the paused states are marked known. Of
+    // those, the fraction pause_both pauses at both ends.
     const torch::Tensor use = torch::rand({B, 1}, gen) < info.train.inpaint_prob;
     const torch::Tensor at_start = torch::rand({B, 1}, gen) < 0.5;
     const torch::Tensor s = torch::randint(1, info.train.max_inpaint + 1, {B, 1}, gen, torch::kLong);
     const torch::Tensor g = torch::randint(1, info.train.max_inpaint + 1, {B, 1}, gen, torch::kLong);
-    const auto [x0, cond, known] = pausedBatch(td, idx, use & at_start, use & ~at_start, s, g);
+    // Drawn only when used, so a run with pause_both = 0 keeps the random stream it always had.
+    const torch::Tensor both = info.train.pause_both > 0 ? torch::rand({B, 1}, gen) < info.train.pause_both
+                                                         : torch::zeros({B, 1}, torch::kBool);
+    const auto [x0, cond, known] = pausedBatch(td, idx, use & (at_start | both), use & (~at_start | both), s, g);
     const torch::Tensor mask = known.to(torch::kFloat32);
 
     torch::Tensor xk = sqrt_ab.index_select(0, k).view({B, 1, 1}) * x0 + sqrt_1mab.index_select(0, k).view({B, 1, 1}) * noise;

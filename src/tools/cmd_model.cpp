@@ -47,6 +47,7 @@ void addTrain(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--cond-dropout", opt->t.train.cond_dropout, "Probability of dropping the return condition")->capture_default_str();
   cmd->add_option("--inpaint-prob", opt->t.train.inpaint_prob, "Probability of training a path with a pause at one end")->capture_default_str();
   cmd->add_option("--max-inpaint", opt->t.train.max_inpaint, "Longest pause (states) in training")->capture_default_str();
+  cmd->add_option("--pause-both", opt->t.train.pause_both, "Fraction of the paused paths that pause at both ends")->capture_default_str();
   cmd->add_option("--seed", opt->t.train.seed, "Random seed")->capture_default_str();
   cmd->add_option("--checkpoint-every", opt->t.checkpoint_every, "Steps between checkpoints")->capture_default_str();
   cmd->add_option("--snapshot-every", opt->t.snapshot_every, "Keep a copy of the model every N steps as OUT.stepN (0 = none)")->capture_default_str();
@@ -83,9 +84,9 @@ void addInfo(CLI::App& app) {
                 i.train_length);
     std::printf("  network: dim %d, mults %s, kernel %d, %lld parameters; K = %d cosine\n", i.network.base_dim,
                 mults.c_str(), i.network.kernel, static_cast<long long>(i.parameters), i.train.diffusion_steps);
-    std::printf("  training: %lld steps in %s, loss %.4f, batch %d, lr %g, EMA %g, condition dropout %g, pause at one end %g (<= %d states)\n",
+    std::printf("  training: %lld steps in %s, loss %.4f, batch %d, lr %g, EMA %g, condition dropout %g, pause %g (<= %d states, both ends %g)\n",
                 static_cast<long long>(i.steps), util::formatDuration(i.train_seconds).c_str(), i.loss, i.train.batch,
-                i.train.learning_rate, i.train.ema_decay, i.train.cond_dropout, i.train.inpaint_prob, i.train.max_inpaint);
+                i.train.learning_rate, i.train.ema_decay, i.train.cond_dropout, i.train.inpaint_prob, i.train.max_inpaint, i.train.pause_both);
     std::printf("  data: %s\n  command: %s\n", i.data_file.c_str(), i.command.c_str());
   });
 }

@@ -78,6 +78,14 @@ TEST(Trainer, BadOptionsAreRefused) {
   o.device = "tpu";
   EXPECT_THROW(model::train(o), std::invalid_argument);
   o.device = "cpu";
+  o.train.pause_both = 1.5;
+  try {
+    model::train(o);
+    ADD_FAILURE() << "--pause-both 1.5 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--pause-both"), std::string::npos) << e.what();
+  }
+  o.train.pause_both = 0;
   o.data = dir.file("absent.npz");
   EXPECT_THROW(model::train(o), data::FormatError);
 }
@@ -87,11 +95,11 @@ TEST(TrainingBatch, PausedPathsStayAtTheirEndThenFollowTheLine) {
   const auto norm = model::Normalizer::fromWorkspace(ds.meta.workspace_min, ds.meta.workspace_max);
   const double scale = scene::returnScale(ds.states());
   const auto td = model::prepareTrainingData(ds, norm, scene::RewardType::Dense, scale);
-  const torch::Tensor idx = torch::arange(3);
-  const torch::Tensor start = torch::tensor({false, true, false}).view({3, 1});
-  const torch::Tensor goal = torch::tensor({false, false, true}).view({3, 1});
-  const torch::Tensor s = torch::full({3, 1}, 4, torch::kLong);
-  const torch::Tensor g = torch::full({3, 1}, 6, torch::kLong);
+  const torch::Tensor idx = torch::arange(4);
+  const torch::Tensor start = torch::tensor({false, true, false, true}).view({4, 1});
+  const torch::Tensor goal = torch::tensor({false, false, true, true}).view({4, 1});
+  const torch::Tensor s = torch::full({4, 1}, 4, torch::kLong);
+  const torch::Tensor g = torch::full({4, 1}, 6, torch::kLong);
   const auto [x, cond, known] = model::pausedBatch(td, idx, start, goal, s, g);
   const std::int64_t L = ds.states();
   // Path 0 is the stored line, its condition the stored return.
@@ -108,6 +116,15 @@ TEST(TrainingBatch, PausedPathsStayAtTheirEndThenFollowTheLine) {
   // Path 2 reaches its goal 6 states early and stays there.
   for (std::int64_t t = L - 6; t < L; ++t) EXPECT_TRUE(torch::allclose(x[2].select(1, t), td.x0[2].select(1, L - 1), 1e-5, 1e-6));
   EXPECT_TRUE(known[2][0].narrow(0, L - 6, 6).all().item<bool>());
+  // Path 3 pauses at both ends and covers its whole line at equal spacing in between.
+  for (int t = 0; t < 4; ++t) EXPECT_TRUE(torch::allclose(x[3].select(1, t), td.x0[3].select(1, 0), 1e-5, 1e-6)) << t;
+  for (std::int64_t t = L - 6; t < L; ++t) EXPECT_TRUE(torch::allclose(x[3].select(1, t), td.x0[3].select(1, L - 1), 1e-5, 1e-6)) << t;
+  const torch::Tensor both_steps = (x[3].narrow(0, 0, 3).narrow(1, 4, L - 9) - x[3].narrow(0, 0, 3).narrow(1, 3, L - 9)).norm(2, 0);
+  EXPECT_LT((both_steps - both_steps.mean()).abs().max().item<double>(), 1e-4);
+  EXPECT_NEAR(both_steps.sum().item<double>(), (td.x0[3].narrow(0, 0, 3).select(1, L - 1) - td.x0[3].narrow(0, 0, 3).select(1, 0)).norm().item<double>(), 1e-4);
+  EXPECT_TRUE(known[3][0].narrow(0, 0, 4).all().item<bool>());
+  EXPECT_FALSE(known[3][0].narrow(0, 4, L - 10).any().item<bool>());
+  EXPECT_TRUE(known[3][0].narrow(0, L - 6, 6).all().item<bool>());
   // Unit quaternions throughout.
   EXPECT_LT((x.narrow(1, 3, 4).norm(2, 1) - 1).abs().max().item<double>(), 1e-5);
 }

@@ -36,6 +36,10 @@ struct TrainConfig {
   /// through the obstacle. 0 trains the plain DDPM of the paper.
   double inpaint_prob{0.5};
   int max_inpaint{8};
+  /// Of the paused paths, the fraction that pause at both ends (s start and g goal states, the
+  /// line re-spaced over the states between). 0 (the default) keeps one end at a time, as above;
+  /// a small fraction shows the network the sampler's situation of two pinned ends.
+  double pause_both{0.0};
   std::uint64_t seed{0};
 };
 
