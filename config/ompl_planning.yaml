@@ -14,13 +14,14 @@ planner_configs:
     samples: 5                          # n paths a batch (best-of-n)
     steps: 25                           # denoising steps, strided over the model's K
     eta: 1.0                            # strided-step noise: 1 DDPM-like, 0 DDIM
-    guidance_scale: 1.2                 # classifier-free guidance weight w
+    guidance_scale: 15                  # classifier-free guidance weight w (paper: 1.2)
     return_condition: default           # scaled return c; default = dense -0.01, sparse 0
     start_repeats: 5
     goal_repeats: 5
     cost_weight_ee: 0.001
     cost_weight_collision: 0.03
     collision_margin: 0.03
+    retime: 1                           # 1: free states spread evenly along the sampled path
     seed: 1
     max_batches: 0                      # 0 = until solved or out of time
   DDPSparse:

@@ -650,10 +650,12 @@ json samplerJson(const sampling::SamplerOptions& o) {
           {"cost_weight_ee", o.cost_weight_ee},
           {"cost_weight_collision", o.cost_weight_collision},
           {"collision_margin", o.collision_margin},
+          {"retime", o.retime},
           {"seed", o.seed}};
 }
 sampling::SamplerOptions samplerFrom(const json& j) {
-  sampling::SamplerOptions o;
+  sampling::SamplerOptions o = paperSampler();
+  o.retime = j.value("retime", false);  // files written before the option sampled without re-timing
   o.steps = j.at("steps").get<int>();
   o.eta = j.at("eta").get<double>();
   o.guidance_scale = j.at("guidance_scale").get<double>();

@@ -1,6 +1,8 @@
 #include "ompl_ddp/geometry/path.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace ompl_ddp::geometry {
 
@@ -28,6 +30,26 @@ std::vector<Eigen::Vector3d> resampleByArcLength(const Path& path, double step) 
     carried = len - (at - step);
   }
   if ((out.back() - path.back().position).norm() > 1e-12) out.push_back(path.back().position);
+  return out;
+}
+
+Path resampleEvenly(const Path& path, int states) {
+  if (path.empty()) throw std::invalid_argument("resampleEvenly: empty path");
+  if (states < 2) throw std::invalid_argument("resampleEvenly: needs at least 2 states, got " + std::to_string(states));
+  std::vector<double> at(path.size(), 0.0);  // arc length at each pose
+  for (std::size_t i = 1; i < path.size(); ++i) at[i] = at[i - 1] + (path[i].position - path[i - 1].position).norm();
+  const double total = at.back();
+  Path out(static_cast<std::size_t>(states), path.front());
+  if (!(total > 0)) return out;
+  std::size_t seg = 1;
+  for (int j = 1; j + 1 < states; ++j) {
+    const double s = total * j / (states - 1);
+    while (seg + 1 < path.size() && at[seg] < s) ++seg;
+    const double len = at[seg] - at[seg - 1];
+    const double f = len > 0 ? std::clamp((s - at[seg - 1]) / len, 0.0, 1.0) : 0.0;
+    out[static_cast<std::size_t>(j)] = interpolate(path[seg - 1], path[seg], f);
+  }
+  out.back() = path.back();
   return out;
 }
 

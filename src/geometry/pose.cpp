@@ -53,7 +53,8 @@ double rotationAngle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
 
 Pose interpolate(const Pose& a, const Pose& b, double s) {
   Pose out;
-  out.position = (1.0 - s) * a.position + s * b.position;
+  // a + s (b - a): exact where a and b agree (a path along a workspace face stays on it).
+  out.position = s >= 1.0 ? b.position : Eigen::Vector3d(a.position + s * (b.position - a.position));
   Eigen::Quaterniond qb = b.orientation;
   if (a.orientation.dot(qb) < 0) qb.coeffs() = -qb.coeffs();
   // slerp along the shorter arc: a * exp(s * log(a^-1 b)).

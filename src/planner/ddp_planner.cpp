@@ -110,6 +110,7 @@ void DdpPlanner::declareParameters() {
   real("cost_weight_collision", 0.0, 0.0001, 1e6, [this](double v) { setCostWeightCollision(v); },
        [this] { return getCostWeightCollision(); });
   real("collision_margin", 0.0, 0.001, 1.0, [this](double v) { setCollisionMargin(v); }, [this] { return getCollisionMargin(); });
+  integer("retime", 0, 1, [this](int v) { setRetime(v != 0); }, [this] { return getRetime() ? 1 : 0; });
   declareTextParam(params_, "seed", [this](const std::string& v) { setSeed(detail::parseUnsigned(kWho, "seed", v)); },
                    [this] { return std::to_string(getSeed()); }, "0:1:18446744073709551615");
   declareTextParam(params_, "max_batches",
@@ -224,6 +225,11 @@ void DdpPlanner::setCostWeightCollision(double w) {
 void DdpPlanner::setCollisionMargin(double metres) {
   requireReal("collision_margin", metres, 0.0, 1.0);
   options_.collision_margin = metres;
+  rebuildPaths();
+}
+
+void DdpPlanner::setRetime(bool retime) {
+  options_.retime = retime;
   rebuildPaths();
 }
 

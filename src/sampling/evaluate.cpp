@@ -64,6 +64,7 @@ std::vector<EvalRow> evaluateStrategies(const DiffusionSampler& sampler, const s
       row.mean_min_clearance += m.min_clearance;
       row.mean_goal_gap += m.goal_gap;
       row.max_goal_gap = std::max(row.max_goal_gap, m.goal_gap);
+      row.mean_model_goal_gap += m.model_goal_gap;
       row.mean_length += m.length;
       times.push_back(r.total_ms);
       any += std::any_of(r.metrics.begin(), r.metrics.end(), [](const PathMetrics& pm) { return pm.valid; }) ? 1 : 0;
@@ -73,6 +74,7 @@ std::vector<EvalRow> evaluateStrategies(const DiffusionSampler& sampler, const s
     row.valid_fraction = row.valid / q;
     row.mean_min_clearance /= q;
     row.mean_goal_gap /= q;
+    row.mean_model_goal_gap /= q;
     row.mean_length /= q;
     row.mean_any_valid = any / q;
     std::sort(times.begin(), times.end());
@@ -85,13 +87,13 @@ std::vector<EvalRow> evaluateStrategies(const DiffusionSampler& sampler, const s
 
 std::string formatEvalTable(const std::vector<EvalRow>& rows) {
   std::string out =
-      "| strategy | valid | any of n valid | mean min clearance (m) | mean goal gap (m) | max goal gap (m) | mean length (m) | median time (ms) |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      "| strategy | valid | any of n valid | mean min clearance (m) | mean goal gap (m) | max goal gap (m) | mean goal gap before re-timing (m) | mean length (m) | median time (ms) |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& r : rows) {
     char line[512];
-    std::snprintf(line, sizeof line, "| %s | %d/%d (%.0f %%) | %.0f %% | %.4f | %.4f | %.4f | %.3f | %.0f |\n", toString(r.strategy),
+    std::snprintf(line, sizeof line, "| %s | %d/%d (%.0f %%) | %.0f %% | %.4f | %.4f | %.4f | %.4f | %.3f | %.0f |\n", toString(r.strategy),
                   r.valid, r.queries, 100 * r.valid_fraction, 100 * r.mean_any_valid, r.mean_min_clearance, r.mean_goal_gap,
-                  r.max_goal_gap, r.mean_length, r.median_time_ms);
+                  r.max_goal_gap, r.mean_model_goal_gap, r.mean_length, r.median_time_ms);
     out += line;
   }
   return out;

@@ -1,5 +1,6 @@
 #include "ompl_ddp/sampling/sampler.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -28,6 +29,19 @@ constexpr std::int64_t kMaxBatchStates = 32768;
 
 double elapsedMs(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+// SamplerOptions::retime: the states strictly between the last start state (index
+// max(start_repeats, 1) - 1) and the first goal state (L - max(goal_repeats, 1)) are placed
+// evenly along the polyline through those two and every state between them.
+void retimeFreeStates(geometry::Path& path, int start_repeats, int goal_repeats) {
+  const int L = static_cast<int>(path.size());
+  const int lo = std::max(start_repeats, 1) - 1;
+  const int hi = L - std::max(goal_repeats, 1);
+  if (hi - lo < 2) return;
+  const geometry::Path polyline(path.begin() + lo, path.begin() + hi + 1);
+  const geometry::Path even = geometry::resampleEvenly(polyline, hi - lo + 1);
+  for (int t = lo + 1; t < hi; ++t) path[static_cast<std::size_t>(t)] = even[static_cast<std::size_t>(t - lo)];
 }
 
 }  // namespace
@@ -291,7 +305,25 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
     for (int t = 0; t < o.start_repeats; ++t) path[static_cast<std::size_t>(t)] = start;
     for (int t = L - o.goal_repeats; t < L; ++t) path[static_cast<std::size_t>(t)] = goal;
     geometry::makeHemisphereContinuous(path);
-    result.metrics.push_back(evaluatePath(path, start, goal, *world_, o.start_repeats, o.goal_repeats));
+    const PathMetrics sampled = evaluatePath(path, start, goal, *world_, o.start_repeats, o.goal_repeats);
+    PathMetrics metrics = sampled;
+    if (o.retime) {
+      // Re-timed states lie on the sampled polyline, but a segment between two of them cuts
+      // the corner at a sampled state: a valid path whose re-timed version collides keeps the
+      // model's timing.
+      geometry::Path timed = path;
+      retimeFreeStates(timed, o.start_repeats, o.goal_repeats);
+      geometry::makeHemisphereContinuous(timed);
+      const PathMetrics timed_metrics = evaluatePath(timed, start, goal, *world_, o.start_repeats, o.goal_repeats);
+      if (timed_metrics.valid || !sampled.valid) {
+        path = std::move(timed);
+        metrics = timed_metrics;
+        metrics.retimed = true;
+      }
+    }
+    metrics.model_goal_gap = sampled.goal_gap;
+    metrics.model_start_gap = sampled.start_gap;
+    result.metrics.push_back(metrics);
     result.paths.push_back(std::move(path));
   }
   for (int b = 0; b < n; ++b) {

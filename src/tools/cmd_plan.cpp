@@ -27,6 +27,8 @@ void SamplerFlags::add(CLI::App& cmd, bool with_strategy) {
   cmd.add_option("--cost-weight-ee", options.cost_weight_ee, "w_ee of the end-effector cost")->capture_default_str();
   cmd.add_option("--cost-weight-collision", options.cost_weight_collision, "w_c of the collision cost (strategy cg)")->capture_default_str();
   cmd.add_option("--collision-margin", options.collision_margin, "Clearance (m) below which the collision cost acts")->capture_default_str();
+  cmd.add_flag("--no-retime{false}", options.retime,
+               "Keep the model's timing (default: free states spread evenly along the sampled path)");
   cmd.add_option("--seed", options.seed, "Random seed")->capture_default_str();
   cmd.add_option("--device", device, "torch device")->capture_default_str();
   cmd.add_option("--threads", threads, "torch threads (0 = library default)")->capture_default_str();
@@ -94,6 +96,9 @@ void addPlan(CLI::App& app) {
       j["min_clearance"] = m.min_clearance;
       j["goal_gap"] = m.goal_gap;
       j["start_gap"] = m.start_gap;
+      j["retimed"] = m.retimed;
+      j["model_goal_gap"] = m.model_goal_gap;
+      j["model_start_gap"] = m.model_start_gap;
       j["dense_return"] = m.dense_return;
       j["smoothness"] = m.smoothness;
       j["time_ms"] = r.total_ms;
@@ -106,7 +111,8 @@ void addPlan(CLI::App& app) {
       nlohmann::json all = nlohmann::json::array();
       for (std::size_t i = 0; i < r.paths.size(); ++i) {
         all.push_back({{"valid", r.metrics[i].valid}, {"min_clearance", r.metrics[i].min_clearance},
-                       {"goal_gap", r.metrics[i].goal_gap}, {"length", r.metrics[i].length},
+                       {"goal_gap", r.metrics[i].goal_gap}, {"model_goal_gap", r.metrics[i].model_goal_gap},
+                       {"length", r.metrics[i].length},
                        {"dense_return", r.metrics[i].dense_return}, {"path", pathJson(r.paths[i])}});
       }
       j["all_samples"] = all;

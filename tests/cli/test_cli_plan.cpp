@@ -35,6 +35,23 @@ TEST(CliPlan, JsonHasTheDocumentedFields) {
   EXPECT_GT(j["length"].get<double>(), 0.39);
 }
 
+TEST(CliPlan, NoRetimeKeepsTheModelsTiming) {
+  const std::string query = "--start \"0.4 -0.2 0.55\" --goal \"0.4 0.2 0.55\" --strategy cfg-dense --seed 2 --json";
+  const auto timed = runCommand(plan(query));
+  const auto raw = runCommand(plan(query + " --no-retime"));
+  ASSERT_EQ(timed.exit_code, 0) << timed.output;
+  ASSERT_EQ(raw.exit_code, 0) << raw.output;
+  const auto t = nlohmann::json::parse(timed.output);
+  const auto r = nlohmann::json::parse(raw.output);
+  EXPECT_FALSE(r["retimed"].get<bool>());
+  EXPECT_EQ(r["goal_gap"], r["model_goal_gap"]);
+  // The same sample either way; re-timed, its gap is the model's before re-timing.
+  EXPECT_EQ(t["model_goal_gap"], r["goal_gap"]);
+  if (t["retimed"].get<bool>()) {
+    EXPECT_NE(t["path"][10], r["path"][10]);
+  }
+}
+
 TEST(CliPlan, NamedQueryAndTextOutput) {
   const auto r = runCommand(plan("--query across --strategy cg"));
   ASSERT_EQ(r.exit_code, 0) << r.output;

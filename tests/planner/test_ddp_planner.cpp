@@ -121,6 +121,11 @@ TEST(DdpPlanner, SetParamsFromAStringMapChangesItsBehaviour) {
   EXPECT_FALSE(ddp->getSamplerOptions().return_condition.has_value());
   ASSERT_TRUE(ddp->params().getParam("return_condition", value));
   EXPECT_EQ(value, "default");
+  EXPECT_TRUE(ddp->getRetime());  // the default
+  ASSERT_TRUE(ddp->params().setParam("retime", "0"));
+  EXPECT_FALSE(ddp->getSamplerOptions().retime);
+  ASSERT_TRUE(ddp->params().getParam("retime", value));
+  EXPECT_EQ(value, "0");
 }
 
 TEST(DdpPlanner, LoadsItsModelsFromTheModelDirAndSceneFileParameters) {
@@ -169,6 +174,7 @@ TEST(DdpPlanner, BadParameterValuesAreRejectedWithAMessageNamingTheParameter) {
   EXPECT_FALSE(ddp.params().setParam("samples", "99999999999999999999"));
   EXPECT_FALSE(ddp.params().setParam("seed", "-3"));
   EXPECT_FALSE(ddp.params().setParam("eta", "nan"));
+  EXPECT_FALSE(ddp.params().setParam("retime", "2"));
   EXPECT_FALSE(ddp.params().setParams({{"samples", "3"}, {"strategy", "fast"}}));
   EXPECT_EQ(ddp.getHorizon(), 128);  // the default
   EXPECT_EQ(ddp.getSteps(), 25);
@@ -347,6 +353,8 @@ TEST(DdpPlanner, TheExampleParameterFileConfiguresEveryPlannerItNames) {
   EXPECT_EQ(ddp.getStrategy(), "cg");  // as config/ompl_planning.yaml says
   EXPECT_EQ(ddp.getHorizon(), 128);
   EXPECT_EQ(ddp.getSeed(), 1u);
+  EXPECT_DOUBLE_EQ(ddp.getGuidanceScale(), 15.0);
+  EXPECT_TRUE(ddp.getRetime());
   EXPECT_FALSE(ddp.getSamplerOptions().return_condition.has_value());
   EXPECT_NE(ddp.getSampler(), nullptr);
   // Every declared key of every entry is known to its planner.

@@ -133,6 +133,53 @@ TEST(Sampler, BestOfNPrefersValidThenDenseReturn) {
   }
 }
 
+TEST(Sampler, RetimingSpreadsTheFreeStatesEvenlyAlongTheSampledPath) {
+  auto& f = fixture();
+  auto o = smallOptions(sampling::Strategy::CfgDense);
+  o.retime = false;
+  const auto raw = f.sampler.sample(f.start, f.goal, o);
+  o.retime = true;
+  const auto timed = f.sampler.sample(f.start, f.goal, o);  // same seed: the same samples, re-timed
+  ASSERT_EQ(raw.paths.size(), timed.paths.size());
+  const int L = o.horizon + 1;
+  const int lo = o.start_repeats - 1, hi = L - o.goal_repeats;  // last start state, first goal state
+  for (std::size_t b = 0; b < raw.paths.size(); ++b) {
+    const auto& rm = raw.metrics[b];
+    const auto& tm = timed.metrics[b];
+    EXPECT_FALSE(rm.retimed);
+    EXPECT_EQ(rm.model_goal_gap, rm.goal_gap);
+    EXPECT_EQ(tm.model_goal_gap, rm.goal_gap);
+    EXPECT_EQ(tm.model_start_gap, rm.start_gap);
+    if (!tm.retimed) {
+      // Only a valid path whose re-timed version would collide keeps its timing.
+      EXPECT_TRUE(rm.valid);
+      continue;
+    }
+    const geometry::Path polyline(raw.paths[b].begin() + lo, raw.paths[b].begin() + hi + 1);
+    const double length = geometry::pathLength(polyline);
+    const geometry::Path& p = timed.paths[b];
+    for (int t = 0; t <= lo; ++t) EXPECT_EQ(p[static_cast<std::size_t>(t)].position, f.start.position);
+    for (int t = hi; t < L; ++t) EXPECT_EQ(p[static_cast<std::size_t>(t)].position, f.goal.position);
+    // Every free state at arc length (t - lo) / (hi - lo) of the raw polyline, measured along it.
+    for (int t = lo + 1; t < hi; ++t) {
+      const double s = length * (t - lo) / (hi - lo);
+      double walked = 0;
+      Eigen::Vector3d expected = polyline.back().position;
+      for (std::size_t i = 1; i < polyline.size(); ++i) {
+        const double seg = (polyline[i].position - polyline[i - 1].position).norm();
+        if (walked + seg >= s && seg > 0) {
+          expected = polyline[i - 1].position + (s - walked) / seg * (polyline[i].position - polyline[i - 1].position);
+          break;
+        }
+        walked += seg;
+      }
+      EXPECT_LT((p[static_cast<std::size_t>(t)].position - expected).norm(), 1e-9) << "path " << b << " state " << t;
+    }
+    EXPECT_NEAR(tm.goal_gap, (p[static_cast<std::size_t>(hi - 1)].position - f.goal.position).norm(), 1e-12);
+    EXPECT_LE(tm.goal_gap, length / (hi - lo) + 1e-9);
+  }
+}
+
 TEST(Sampler, StopCallbackEndsTheReverseProcess) {
   auto& f = fixture();
   int calls = 0;

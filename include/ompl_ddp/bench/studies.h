@@ -52,11 +52,20 @@ struct CellResult {
   double seconds{0};  ///< wall time of the sampling (not part of any deterministic output)
 };
 
+/// The sampler of the paper's open-loop studies: its guidance weight w = 1.2 and the model's
+/// own timing (no re-timing), so the studies measure the model as the paper did.
+inline sampling::SamplerOptions paperSampler() {
+  sampling::SamplerOptions o;
+  o.guidance_scale = 1.2;
+  o.retime = false;
+  return o;
+}
+
 /// What every cell shares.
 struct StudyRunOptions {
   /// Steps, eta, guidance scale, start repeats, cost weights and the seed; each cell sets the
   /// strategy, horizon, return condition, goal repeats and samples (= the batch size).
-  sampling::SamplerOptions sampler;
+  sampling::SamplerOptions sampler{paperSampler()};
   int paths_per_cell{30};
   int batch{10};  ///< paths per sampler call; the last batch of a cell may be smaller
   std::vector<std::string> queries;  ///< names of the scene's queries; empty = all of them

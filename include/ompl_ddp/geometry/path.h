@@ -16,6 +16,12 @@ double pathLength(const Path& path);
 /// Positions at constant arc-length spacing `step` (metres), first and last included.
 std::vector<Eigen::Vector3d> resampleByArcLength(const Path& path, double step);
 
+/// `states` poses evenly spaced in arc length along the polyline through `path`, the first and
+/// last exactly path.front() and path.back(); positions on the polyline, orientations slerped
+/// along the segment they fall on. A path of no length gives copies of its first pose.
+/// Throws std::invalid_argument for an empty path or fewer than 2 states.
+Path resampleEvenly(const Path& path, int states);
+
 /// Sum over the path resampled every `step` metres of ||p_{i+1} - 2 p_i + p_{i-1}||^2 / step^2
 /// (dimensionless; 0 for a straight line, grows with every bend). Comparable across planners
 /// because the resampling removes the effect of how densely each planner places its states.

@@ -107,6 +107,9 @@ public:
   double getCostWeightCollision() const { return options_.cost_weight_collision; }
   void setCollisionMargin(double metres);
   double getCollisionMargin() const { return options_.collision_margin; }
+  /// SamplerOptions::retime (parameter "retime", 0 or 1).
+  void setRetime(bool retime);
+  bool getRetime() const { return options_.retime; }
   /// Seed of the first batch; batch b after it uses seed + b. Setting it restarts the sequence.
   void setSeed(std::uint64_t seed);
   std::uint64_t getSeed() const { return options_.seed; }

@@ -22,6 +22,7 @@ struct EvalRow {
   double mean_min_clearance{0};
   double mean_goal_gap{0};
   double max_goal_gap{0};
+  double mean_model_goal_gap{0};  ///< PathMetrics::model_goal_gap: the gap before re-timing
   double mean_length{0};
   double median_time_ms{0};
   double mean_any_valid{0};  ///< fraction of queries where at least one of the n samples was valid

@@ -39,7 +39,10 @@ struct SamplerOptions {
   int steps{25};
   /// Strided-update noise: 1 = DDPM posterior variance (ancestral), 0 = deterministic DDIM.
   double eta{1.0};
-  double guidance_scale{1.2};  ///< w in eps(0) + w (eps(c) - eps(0))
+  /// w in eps(0) + w (eps(c) - eps(0)). The paper's w = 1.2 left half the shipped models' paths
+  /// in collision; 15 is the smallest w of a validation sweep (1.2, 3, 5, 8, 12, 15, 20) with
+  /// every cfg-dense+cg path valid in both scenes (models/README.md).
+  double guidance_scale{15.0};
   /// Scaled return c (see scene/reward.h); unset = the model's default: dense -0.01, sparse 0.
   std::optional<double> return_condition;
   /// First states pinned to the start. With one, the model often placed state 1 15-30 cm away
@@ -49,6 +52,12 @@ struct SamplerOptions {
   double cost_weight_ee{1e-3};
   double cost_weight_collision{3e-2};
   double collision_margin{0.03};  ///< metres; the collision cost acts below this clearance
+  /// Re-time the sampled path: spread its free states evenly in arc length along the polyline
+  /// from the last start state through the sampled states to the first goal state. The
+  /// geometric path is unchanged (every new state lies on one of its segments); the model's
+  /// uneven timing, above all its jump into the pinned goal states, is removed. A valid path
+  /// whose re-timed version collides (a new segment cuts a corner) keeps the model's timing.
+  bool retime{true};
   std::uint64_t seed{0};
 };
 
@@ -63,6 +72,11 @@ struct PathMetrics {
   double dense_return{0};      ///< scaled: discounted dense return / returnScale(states)
   double goal_gap{0};          ///< distance from the last free (not pinned) state to the goal
   double start_gap{0};         ///< distance from the first free state to the start
+  /// goal_gap and start_gap of the path as the model sampled it, before re-timing
+  /// (SamplerOptions::retime); equal to them when the path was not re-timed.
+  double model_goal_gap{0};
+  double model_start_gap{0};
+  bool retimed{false};  ///< the path was re-timed (not when re-timing would have made it invalid)
   double length{0};            ///< translational, metres
   double smoothness{0};        ///< geometry::smoothness
   int first_collision{-1};     ///< index of the first colliding state or segment start, -1 if none
