@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ompl_ddp/geometry/path.h"
 #include "ompl_ddp/sim/simulator.h"
 
 namespace ompl_ddp::sim {
@@ -148,21 +149,12 @@ std::vector<Eigen::Vector3d> resampleAtSpacing(const std::vector<Eigen::Vector3d
   if (length < 1e-12) return {polyline.front()};
   // n equal pieces no longer than `spacing`: the spacing is constant, at most the one asked for.
   const int n = static_cast<int>(std::ceil(length / spacing - 1e-9));
+  geometry::Path path;
+  path.reserve(polyline.size());
+  for (const Eigen::Vector3d& p : polyline) path.push_back(geometry::Pose(p, Eigen::Quaterniond::Identity()));
   std::vector<Eigen::Vector3d> out;
-  out.reserve(n + 1);
-  std::size_t segment = 1;
-  double walked = 0.0;  // arc length at polyline[segment - 1]
-  for (int k = 0; k <= n; ++k) {
-    const double s = length * k / n;
-    while (segment + 1 < polyline.size() && walked + (polyline[segment] - polyline[segment - 1]).norm() < s) {
-      walked += (polyline[segment] - polyline[segment - 1]).norm();
-      ++segment;
-    }
-    const double piece = (polyline[segment] - polyline[segment - 1]).norm();
-    const double u = piece > 0.0 ? std::clamp((s - walked) / piece, 0.0, 1.0) : 0.0;
-    out.push_back(polyline[segment - 1] + u * (polyline[segment] - polyline[segment - 1]));
-  }
-  out.back() = polyline.back();
+  out.reserve(static_cast<std::size_t>(n) + 1);
+  for (const geometry::Pose& pose : geometry::resampleEvenly(path, n + 1)) out.push_back(pose.position);
   return out;
 }
 
