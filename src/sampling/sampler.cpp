@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <tuple>
+#include <utility>
 
 #include "../model/torch_model.h"
 #include "guidance.h"
@@ -29,6 +31,16 @@ constexpr std::int64_t kMaxBatchStates = 32768;
 
 double elapsedMs(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+// PathMetrics::goal_gap and start_gap: from the last free state to the goal, from the start to
+// the first free state.
+std::pair<double, double> endGaps(const geometry::Path& path, const geometry::Pose& start, const geometry::Pose& goal,
+                                  int start_repeats, int goal_repeats) {
+  const int L = static_cast<int>(path.size());
+  const int last_free = L - 1 - goal_repeats;
+  return {last_free >= 0 ? (path[static_cast<std::size_t>(last_free)].position - goal.position).norm() : 0.0,
+          start_repeats < L ? (path[static_cast<std::size_t>(start_repeats)].position - start.position).norm() : 0.0};
 }
 
 // SamplerOptions::retime: the states strictly between the last start state (index
@@ -155,9 +167,7 @@ PathMetrics evaluatePath(const geometry::Path& path, const geometry::Pose& start
   const bool at_goal = (path.back().position - goal.position).norm() < 1e-9;
   m.valid = states_free && segments_free && at_goal;
   m.dense_return = scene::discountedReturn(rewards) / scene::returnScale(L);
-  const int last_free = L - 1 - goal_repeats;
-  m.goal_gap = last_free >= 0 ? (path[static_cast<std::size_t>(last_free)].position - goal.position).norm() : 0.0;
-  m.start_gap = start_repeats < L ? (path[static_cast<std::size_t>(start_repeats)].position - start.position).norm() : 0.0;
+  std::tie(m.goal_gap, m.start_gap) = endGaps(path, start, goal, start_repeats, goal_repeats);
   m.length = geometry::pathLength(path);
   m.smoothness = geometry::smoothness(path);
   return m;
@@ -305,24 +315,33 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
     for (int t = 0; t < o.start_repeats; ++t) path[static_cast<std::size_t>(t)] = start;
     for (int t = L - o.goal_repeats; t < L; ++t) path[static_cast<std::size_t>(t)] = goal;
     geometry::makeHemisphereContinuous(path);
-    const PathMetrics sampled = evaluatePath(path, start, goal, *world_, o.start_repeats, o.goal_repeats);
-    PathMetrics metrics = sampled;
+    const auto [model_goal_gap, model_start_gap] = endGaps(path, start, goal, o.start_repeats, o.goal_repeats);
+    PathMetrics metrics;
+    bool keep_model_timing = !o.retime;
     if (o.retime) {
       // Re-timed states lie on the sampled polyline, but a segment between two of them cuts
       // the corner at a sampled state: a valid path whose re-timed version collides keeps the
-      // model's timing.
+      // model's timing. The sampled path is scored only when the re-timed one is invalid.
       geometry::Path timed = path;
       retimeFreeStates(timed, o.start_repeats, o.goal_repeats);
       geometry::makeHemisphereContinuous(timed);
-      const PathMetrics timed_metrics = evaluatePath(timed, start, goal, *world_, o.start_repeats, o.goal_repeats);
-      if (timed_metrics.valid || !sampled.valid) {
+      metrics = evaluatePath(timed, start, goal, *world_, o.start_repeats, o.goal_repeats);
+      if (!metrics.valid) {
+        const PathMetrics sampled = evaluatePath(path, start, goal, *world_, o.start_repeats, o.goal_repeats);
+        if (sampled.valid) {
+          metrics = sampled;
+          keep_model_timing = true;
+        }
+      }
+      if (!keep_model_timing) {
         path = std::move(timed);
-        metrics = timed_metrics;
         metrics.retimed = true;
       }
+    } else {
+      metrics = evaluatePath(path, start, goal, *world_, o.start_repeats, o.goal_repeats);
     }
-    metrics.model_goal_gap = sampled.goal_gap;
-    metrics.model_start_gap = sampled.start_gap;
+    metrics.model_goal_gap = model_goal_gap;
+    metrics.model_start_gap = model_start_gap;
     result.metrics.push_back(metrics);
     result.paths.push_back(std::move(path));
   }
