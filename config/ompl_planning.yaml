@@ -9,19 +9,20 @@ planner_configs:
     type: ompl_ddp::planner::DdpPlanner
     model_dir: models/scn1              # dense.ckpt and sparse.ckpt, trained for the scene
     scene_file: config/scenes/scn1.yaml
-    strategy: cg                        # cfg-dense, cfg-sparse, cg, cfg-dense+cg, cfg-sparse+cg
+    strategy: cfg-dense                 # cfg-dense, cfg-sparse, cg, cfg-dense+cg, cfg-sparse+cg
     horizon: 128                        # T: paths of T + 1 states
     samples: 5                          # n paths a batch (best-of-n)
-    steps: 25                           # denoising steps, strided over the model's K
+    steps: 12                           # denoising steps, strided over the model's K
+    harmonize: 3                        # extra noise-and-denoise passes of each step (RePaint)
     eta: 1.0                            # strided-step noise: 1 DDPM-like, 0 DDIM
-    guidance_scale: 15                  # classifier-free guidance weight w (paper: 1.2)
+    guidance_scale: 1.2                 # classifier-free guidance weight w (the paper's)
     return_condition: default           # scaled return c; default = dense -0.01, sparse 0
     start_repeats: 5
     goal_repeats: 5
     cost_weight_ee: 0.001
     cost_weight_collision: 0.03
     collision_margin: 0.03
-    retime: 1                           # 1: free states spread evenly along the sampled path
+    retime: 0                           # 1: free states spread evenly along the sampled path
     seed: 1
     max_batches: 0                      # 0 = until solved or out of time
   DDPSparse:

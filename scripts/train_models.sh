@@ -20,15 +20,16 @@ work=$out/work
 mkdir -p "$work"
 start=$(date +%s)
 
-# The recipe (models/README.md): the Eq-Net over positions, orientations by progress, x0
-# prediction with min-SNR weighting, pauses at one or both ends and a free wait at the goal.
+# The recipe (models/README.md): straight lines of 65 states, the Eq-Net over positions,
+# orientations by progress, x0 prediction with min-SNR weighting, pauses at one or both ends
+# and free waits at both.
 recipe=(--steps "$steps" --arch eqnet --dim 64 --blocks 4 --kernel 5 --orientation progress --prediction x0
         --loss-weighting min-snr --min-snr-gamma 5 --batch 32 --lr 2e-4 --ema 0.995 --diffusion-steps 200
-        --cond-dropout 0.25 --inpaint-prob 0.5 --max-inpaint 8 --pause-both 0.5 --free-pause 12 --seed 0
-        --threads 1 --checkpoint-every 2000 --snapshot-every 4000)
+        --cond-dropout 0.25 --inpaint-prob 0.5 --max-inpaint 8 --pause-both 0.5 --free-pause 24
+        --free-pause-start 8 --seed 0 --threads 1 --checkpoint-every 2000 --snapshot-every 4000)
 
 echo "== data set ($paths straight paths)"
-[ -f "$work/data.npz" ] || "$ddp" generate --quiet --scene "$scene" --paths "$paths" --length 32 --seed 0 --out "$work/data.npz"
+[ -f "$work/data.npz" ] || "$ddp" generate --quiet --scene "$scene" --paths "$paths" --length 64 --seed 0 --out "$work/data.npz"
 
 echo "== training dense and sparse side by side ($steps steps each; logs in $work/)"
 for reward in dense sparse; do
@@ -40,7 +41,7 @@ for job in $(jobs -p); do wait "$job" || fail=1; done
 [ $fail -eq 0 ] || { echo "$0: a training failed; see $work/*.log" >&2; exit 1; }
 
 # Validation: 20 crossing queries drawn with the validation seed 1000 (reports use seed 1),
-# cfg-REWARD at w = 1.2 without re-timing. The snapshot with the most valid paths wins; ties go
+# cfg-REWARD with the sampler's defaults (w = 1.2, no re-timing). The snapshot with the most valid paths wins; ties go
 # to the smaller sum of the model's own goal and start gaps.
 echo "== validation of the snapshots"
 tmp=$(mktemp -d)
@@ -50,7 +51,7 @@ for reward in dense sparse; do
   for snap in "$work/$reward.ckpt".step*; do
     cp "$snap" "$tmp/$reward.ckpt"
     row=$("$ddp" eval --scene "$scene" --models "$tmp" --strategies cfg-$reward --queries 20 --query-seed 1000 \
-            --guidance-scale 1.2 --no-retime --quiet | grep "^| cfg")
+            --quiet | grep "^| cfg")
     valid=$(echo "$row" | awk -F'|' '{split($3, a, "/"); print a[1] + 0}')
     gaps=$(echo "$row" | awk -F'|' '{printf "%.4f", $8 + $9}')
     key=$(awk -v v="$valid" -v g="$gaps" 'BEGIN {printf "%03d %.4f", v, 1 - g}')

@@ -33,6 +33,7 @@ const std::vector<SamplerParameter> kParameters{
     {"collision_margin", &Options::collision_margin, 0.0, 0.001, 1.0},
     {"retime", &Options::retime},
     {"start_noise", &Options::start_noise, 0.001, 0.001, 1.0},
+    {"harmonize", &Options::harmonize, 0, 1, 20},
     {"seed", &Options::seed},
 };
 

@@ -94,6 +94,7 @@ void validate(const SamplerOptions& o) {
   }
   finite(o.eta, "eta");
   if (o.eta < 0 || o.eta > 1) bad("eta must be in [0, 1], got " + std::to_string(o.eta));
+  if (o.harmonize < 0 || o.harmonize > 20) bad("harmonize must be in [0, 20], got " + std::to_string(o.harmonize));
   finite(o.start_noise, "start_noise");
   if (!(o.start_noise > 0) || o.start_noise > 1) bad("start_noise must be in (0, 1], got " + std::to_string(o.start_noise));
   finite(o.guidance_scale, "guidance_scale");
@@ -281,12 +282,21 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
     }
     const int k = steps[i];
     const int k_prev = i + 1 < steps.size() ? steps[i + 1] : -1;
-    const torch::Tensor prediction = guidedPrediction(net, device, x, cond.mask, k, c, o.guidance_scale, cfg);
-    double sigma = 0;
-    torch::Tensor mean = reverseMean(sch, info.train.prediction, x, prediction, k, k_prev, o.eta, sigma);
-    if (guided) mean = costGuidanceStep(mean, info.normalizer, goal, weights, *world_, static_cast<double>(k - k_prev));
-    if (sigma > 0) mean = mean + sigma * torch::randn({n, D, L}, gen, torch::kFloat32);
-    x = applyConditioning(mean, cond);
+    // RePaint's resampling (Lugmayr et al. 2022): the step is taken, noised back to k and taken
+    // again, `harmonize` more times, so the free states settle against the pinned ones.
+    const int repeats = k_prev >= 0 ? o.harmonize : 0;
+    for (int r = 0; r <= repeats; ++r) {
+      const torch::Tensor prediction = guidedPrediction(net, device, x, cond.mask, k, c, o.guidance_scale, cfg);
+      double sigma = 0;
+      torch::Tensor mean = reverseMean(sch, info.train.prediction, x, prediction, k, k_prev, o.eta, sigma);
+      if (guided) mean = costGuidanceStep(mean, info.normalizer, goal, weights, *world_, static_cast<double>(k - k_prev));
+      if (sigma > 0) mean = mean + sigma * torch::randn({n, D, L}, gen, torch::kFloat32);
+      x = applyConditioning(mean, cond);
+      if (r < repeats) {
+        const double back = sch.alphaBar(k) / sch.alphaBar(k_prev);
+        x = applyConditioning(std::sqrt(back) * x + std::sqrt(1.0 - back) * torch::randn({n, D, L}, gen, torch::kFloat32), cond);
+      }
+    }
     result.steps_done = static_cast<int>(i + 1);
   }
   result.denoise_ms = elapsedMs(t_start);

@@ -29,8 +29,10 @@ void SamplerFlags::add(CLI::App& cmd, bool with_strategy) {
   cmd.add_option("--cost-weight-ee", options.cost_weight_ee, "w_ee of the end-effector cost")->capture_default_str();
   cmd.add_option("--cost-weight-collision", options.cost_weight_collision, "w_c of the collision cost (strategy cg)")->capture_default_str();
   cmd.add_option("--collision-margin", options.collision_margin, "Clearance (m) below which the collision cost acts")->capture_default_str();
-  cmd.add_flag("--no-retime{false}", options.retime,
-               "Keep the model's timing (default: free states spread evenly along the sampled path)");
+  cmd.add_flag("--retime,!--no-retime", options.retime,
+               "Spread the free states evenly along the sampled path (default: the model's own timing)");
+  cmd.add_option("--harmonize", options.harmonize, "Extra noise-and-denoise passes of each step (RePaint)")
+      ->capture_default_str();
   cmd.add_option("--start-noise", options.start_noise,
                  "Fraction of the chain to run: 1 from pure noise, < 1 from the noised straight segment")
       ->capture_default_str();

@@ -125,11 +125,11 @@ TEST(DdpPlanner, SetParamsFromAStringMapChangesItsBehaviour) {
   EXPECT_FALSE(ddp->getSamplerOptions().return_condition.has_value());
   ASSERT_TRUE(ddp->params().getParam("return_condition", value));
   EXPECT_EQ(value, "default");
-  EXPECT_TRUE(ddp->getRetime());  // the default
-  ASSERT_TRUE(ddp->params().setParam("retime", "0"));
-  EXPECT_FALSE(ddp->getSamplerOptions().retime);
+  EXPECT_FALSE(ddp->getRetime());  // the default
+  ASSERT_TRUE(ddp->params().setParam("retime", "1"));
+  EXPECT_TRUE(ddp->getSamplerOptions().retime);
   ASSERT_TRUE(ddp->params().getParam("retime", value));
-  EXPECT_EQ(value, "0");
+  EXPECT_EQ(value, "1");
 }
 
 TEST(DdpPlanner, LoadsItsModelsFromTheModelDirAndSceneFileParameters) {
@@ -181,8 +181,8 @@ TEST(DdpPlanner, BadParameterValuesAreRejectedWithAMessageNamingTheParameter) {
   EXPECT_FALSE(ddp.params().setParam("retime", "2"));
   EXPECT_FALSE(ddp.params().setParams({{"samples", "3"}, {"strategy", "fast"}}));
   EXPECT_EQ(ddp.getHorizon(), 128);  // the default
-  EXPECT_EQ(ddp.getSteps(), 25);
-  EXPECT_EQ(ddp.getStrategy(), "cg");  // the default, unchanged by the refused value
+  EXPECT_EQ(ddp.getSteps(), 12);
+  EXPECT_EQ(ddp.getStrategy(), "cfg-dense");  // the default, unchanged by the refused value
   // A combination that no single setter can judge is refused when solving.
   tp::setOpenQuery(*ss);
   ss->setPlanner(std::make_shared<planner::DdpPlanner>(ss->getSpaceInformation(), plannerFixture().sampler));
@@ -411,11 +411,12 @@ TEST(DdpPlanner, TheExampleParameterFileConfiguresEveryPlannerItNames) {
   ddp_config.parameters["model_dir"] = ompl_ddp::testing::tinyModels().dir;
   planner::DdpPlanner ddp(si);
   EXPECT_TRUE(ddp.params().setParams(ddp_config.parameters));
-  EXPECT_EQ(ddp.getStrategy(), "cg");  // as config/ompl_planning.yaml says
+  EXPECT_EQ(ddp.getStrategy(), "cfg-dense");  // as config/ompl_planning.yaml says
   EXPECT_EQ(ddp.getHorizon(), 128);
   EXPECT_EQ(ddp.getSeed(), 1u);
-  EXPECT_DOUBLE_EQ(ddp.getGuidanceScale(), 15.0);
-  EXPECT_TRUE(ddp.getRetime());
+  EXPECT_DOUBLE_EQ(ddp.getGuidanceScale(), 1.2);
+  EXPECT_EQ(ddp.getSamplerOptions().harmonize, 3);
+  EXPECT_FALSE(ddp.getRetime());
   EXPECT_FALSE(ddp.getSamplerOptions().return_condition.has_value());
   EXPECT_NE(ddp.getSampler(), nullptr);
   // Every declared key of every entry is known to its planner.

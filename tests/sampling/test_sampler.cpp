@@ -249,6 +249,48 @@ TEST(Sampler, TrainedModelDrawsStraighterLinesThanAnUntrainedOne) {
   EXPECT_LT(trained, 0.05);
 }
 
+TEST(Sampler, HarmonizingRedrawsTheFreeStatesAndKeepsThePinnedOnes) {
+  auto& f = fixture();
+  auto o = smallOptions(sampling::Strategy::CfgDense);
+  o.harmonize = 0;
+  const auto plain = f.sampler.sample(f.start, f.goal, o);
+  o.harmonize = 2;
+  const auto harmonized = f.sampler.sample(f.start, f.goal, o);
+  ASSERT_EQ(plain.paths.size(), harmonized.paths.size());
+  const auto& a = plain.paths[0];
+  const auto& b = harmonized.paths[0];
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_LT((b.front().position - f.start.position).norm(), 1e-6);
+  EXPECT_LT((b.back().position - f.goal.position).norm(), 1e-6);
+  double moved = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) moved = std::max(moved, (a[i].position - b[i].position).norm());
+  EXPECT_GT(moved, 1e-4) << "the extra passes drew no new noise";
+}
+
+TEST(Sampler, LittleStartNoiseKeepsTheStraightSegment) {
+  // SDEdit from the segment between start and goal: one step from its end the chain can only
+  // nudge the evenly spaced states; from pure noise the tiny model wanders much farther.
+  auto& f = fixture();
+  auto o = smallOptions(sampling::Strategy::CfgDense);
+  o.guidance_scale = 1.0;
+  const Eigen::Vector3d dir = (f.goal.position - f.start.position).normalized();
+  const auto farthest = [&](double start_noise) {
+    o.start_noise = start_noise;
+    double worst = 0;
+    for (const auto& path : f.sampler.sample(f.start, f.goal, o).paths) {
+      for (const auto& pose : path) {
+        const Eigen::Vector3d d = pose.position - f.start.position;
+        worst = std::max(worst, (d - d.dot(dir) * dir).norm());
+      }
+    }
+    return worst;
+  };
+  const double little = farthest(0.02);  // step 1 of the tiny model's 50
+  const double full = farthest(1.0);
+  EXPECT_LT(little, 0.03);
+  EXPECT_LT(little, 0.5 * full) << "from the segment " << little << " m, from noise " << full << " m";
+}
+
 TEST(SamplerOptions, ImpossibleValuesAreRefusedWithTheirName) {
   const auto message = [](const std::function<void(sampling::SamplerOptions&)>& edit) {
     sampling::SamplerOptions o;
@@ -269,6 +311,8 @@ TEST(SamplerOptions, ImpossibleValuesAreRefusedWithTheirName) {
   EXPECT_NE(message([](auto& o) { o.return_condition = 3.0; }).find("return_condition must be in"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.cost_weight_ee = -1; }).find("cost weights"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.eta = 2; }).find("eta must be in [0, 1]"), std::string::npos);
+  EXPECT_NE(message([](auto& o) { o.harmonize = 21; }).find("harmonize must be in [0, 20], got 21"), std::string::npos);
+  EXPECT_NE(message([](auto& o) { o.start_noise = 0; }).find("start_noise must be in (0, 1]"), std::string::npos);
   EXPECT_EQ(message([](auto&) {}), "no error");
 }
 

@@ -33,21 +33,19 @@ std::vector<Strategy> allStrategies();
 scene::RewardType modelFor(Strategy s);
 
 struct SamplerOptions {
-  Strategy strategy{Strategy::Cg};
+  Strategy strategy{Strategy::CfgDense};
   int horizon{128};  ///< T: paths have T + 1 states
   int samples{5};    ///< n, sampled in one batch; the best is chosen
   /// Denoising steps, strided evenly over the model's K; K (or more) runs the full DDPM.
-  int steps{25};
+  /// Each takes 1 + harmonize network evaluations.
+  int steps{12};
   /// Strided-update noise: 1 = DDPM posterior variance (ancestral), 0 = deterministic DDIM.
   double eta{1.0};
-  /// w in eps(0) + w (eps(c) - eps(0)). The paper's w = 1.2 left half the shipped models' paths
-  /// in collision; 15 is the smallest w of a validation sweep (1.2, 3, 5, 8, 12, 15, 20) with
-  /// every cfg-dense+cg path valid in both scenes (models/README.md).
-  double guidance_scale{15.0};
+  /// w in out(0) + w (out(c) - out(0)): the paper's 1.2. How it was chosen: models/README.md.
+  double guidance_scale{1.2};
   /// Scaled return c (see scene/reward.h); unset = the model's default: dense -0.01, sparse 0.
   std::optional<double> return_condition;
-  /// First states pinned to the start. With one, the model often placed state 1 15-30 cm away
-  /// (measured on scn1); five, as for the goal, remove the jump.
+  /// First states pinned to the start (five, as for the goal: docs/RESULTS.md, "goal repeats").
   int start_repeats{5};
   int goal_repeats{5};   ///< last states pinned to the goal
   double cost_weight_ee{1e-3};
@@ -56,14 +54,18 @@ struct SamplerOptions {
   /// Re-time the sampled path: spread its free states evenly in arc length along the polyline
   /// from the last start state through the sampled states to the first goal state. The
   /// geometric path is unchanged (every new state lies on one of its segments); the model's
-  /// uneven timing, above all its jump into the pinned goal states, is removed. A valid path
-  /// whose re-timed version collides (a new segment cuts a corner) keeps the model's timing.
-  bool retime{true};
+  /// uneven timing is removed. A valid path whose re-timed version collides (a new segment cuts
+  /// a corner) keeps the model's timing. Off by default: the models' own timing is reported.
+  bool retime{false};
   /// Where the reverse process starts, as a fraction of the chain: 1 starts from pure noise at
   /// step K - 1; s < 1 starts at step round(s (K - 1)) from the straight segment from start to
   /// goal (the pinned states in place, the free ones evenly spaced) noised to that step
   /// (SDEdit, Meng et al. 2022): the model keeps what of the segment is free and bends the rest.
   double start_noise{1.0};
+  /// Extra passes of each denoising step (RePaint's resampling): the step's result is noised
+  /// back to the step's level and denoised again this many times. Costs (1 + harmonize) x the
+  /// network passes; 0 = plain sampling.
+  int harmonize{3};
   std::uint64_t seed{0};
 };
 
