@@ -154,7 +154,9 @@ ExperimentResult runExperiment(const ExperimentOptions& options) {
           const sim::ExecutorOptions& eo = options.executor;
           ClosedLoopRun run;
           try {
-            run = runClosedLoop(sim, planner, p.sampler, q.start, q.goal, seed, options.planner, eo);
+            // Positions of the pair, orientation the experiments' fixed one at both ends.
+            run = runClosedLoop(sim, planner, p.sampler, geometry::Pose(q.start.position, eo.orientation),
+                                geometry::Pose(q.goal.position, eo.orientation), seed, options.planner, eo);
           } catch (const std::exception& e) {
             run = ClosedLoopRun{};
             run.scene = es.scene.name;

@@ -29,6 +29,7 @@ struct Aggregate {
   std::vector<double> arm_seconds, clearance, time_to_goal, length_reached, replans, plan_ms;
   int plans{0}, valid_plans{0}, failed_plans{0};
   double sim_s{0}, wall_s{0};
+  double max_turn{0};
 };
 
 Aggregate aggregate(const ExperimentResult& r, const std::string& scene, const std::string& planner) {
@@ -50,6 +51,7 @@ Aggregate aggregate(const ExperimentResult& r, const std::string& scene, const s
     if (x.ee_collisions > 0) ++a.ee_runs;
     a.arm_seconds.push_back(x.arm_collisions * r.options.model.timestep);
     a.clearance.push_back(x.ee_min_clearance);
+    a.max_turn = std::max(a.max_turn, x.max_turn_rad);
     a.replans.push_back(x.replans);
     a.plan_ms.insert(a.plan_ms.end(), x.plan_time_ms.begin(), x.plan_time_ms.end());
     a.plans += run.planner_stats.plans;
@@ -81,8 +83,8 @@ std::string experimentTable(const ExperimentResult& r) {
            " seeds per planner\n\n";
     out += "| planner | goal reached | runs with arm contact | arm contact time (s), mean | runs with EE collision "
            "| EE min clearance (m): min / mean | time to goal (s): median (min–max) | executed path (m), reached runs: median (min–max) "
-           "| replans: mean (max) | plan time (ms): median | valid plans |\n";
-    out += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+           "| hand turn (rad): max | replans: mean (max) | plan time (ms): median | valid plans |\n";
+    out += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     std::vector<std::string> planners;
     for (const auto& run : r.runs) {
       if (run.scene == scene && std::find(planners.begin(), planners.end(), run.planner) == planners.end())
@@ -101,6 +103,7 @@ std::string experimentTable(const ExperimentResult& r) {
                orDash(util::mean(a.clearance), "%.3f") + " | ";
       }
       row += range(a.time_to_goal, "%.1f") + " | " + range(a.length_reached, "%.2f") + " | ";
+      row += (ok > 0 ? util::format("%.2f", a.max_turn) : std::string("–")) + " | ";
       if (a.replans.empty()) {
         row += "– | ";
       } else {
@@ -119,7 +122,7 @@ std::string experimentRunsCsv(const ExperimentResult& r) {
   std::string out =
       "scene,planner,query,seed,start_x,start_y,start_z,goal_x,goal_y,goal_z,reached,stop_reason,arm_collision_steps,"
       "ee_collision_steps,ee_min_clearance_m,time_to_goal_s,path_length_m,final_goal_distance_m,max_tracking_error_m,"
-      "replans,plans,valid_plans,failed_plans,projected_starts,median_plan_time_ms,sim_time_s,wall_time_s,sim_wall_ratio,"
+      "max_orientation_error_rad,max_turn_rad,replans,plans,valid_plans,failed_plans,projected_starts,median_plan_time_ms,sim_time_s,wall_time_s,sim_wall_ratio,"
       "error\n";
   const auto num = [](double v) { return std::isfinite(v) ? util::format(",%.6g", v) : std::string(","); };
   for (const auto& run : r.runs) {
@@ -130,7 +133,7 @@ std::string experimentRunsCsv(const ExperimentResult& r) {
     row += std::string(",") + (x.reached ? "1" : "0") + "," + sim::toString(x.stop_reason) + "," + std::to_string(x.arm_collisions) + "," +
            std::to_string(x.ee_collisions);
     row += num(x.ee_min_clearance) + num(x.time_to_goal_s) + num(x.path_length_m) +
-           num(x.final_goal_distance_m) + num(x.max_tracking_error_m);
+           num(x.final_goal_distance_m) + num(x.max_tracking_error_m) + num(x.max_orientation_error_rad) + num(x.max_turn_rad);
     row += "," + std::to_string(x.replans) + "," + std::to_string(run.planner_stats.plans) + "," +
            std::to_string(run.planner_stats.valid_plans) + "," + std::to_string(run.planner_stats.failed_plans) + "," +
            std::to_string(run.planner_stats.projected_starts);

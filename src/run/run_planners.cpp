@@ -11,6 +11,7 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 
+#include "ompl_ddp/geometry/path.h"
 #include "ompl_ddp/planner/planner_factory.h"
 #include "ompl_ddp/planner/scene_validity.h"
 #include "ompl_ddp/planner/state_space.h"
@@ -192,10 +193,7 @@ sim::PlanResponse RunPlanner::plan(const sim::PlanRequest& request) {
 sim::PlanResponse RunPlanner::Impl::planDiffusion(const sim::PlanRequest& request) {
   sampling::SamplerOptions so = options.sampler;
   so.seed = options.sampler.seed * 1000 + static_cast<std::uint64_t>(stats.plans);
-  // Positions only: the model plans with the scene's orientation, the executor holds its own.
-  const geometry::Pose from(request.from.position, scene.default_orientation);
-  const geometry::Pose goal(request.goal.position, scene.default_orientation);
-  const sampling::SampleResult s = sampler->sample(from, goal, so);
+  const sampling::SampleResult s = sampler->sample(request.from, request.goal, so);
   sim::PlanResponse r;
   r.plan_time_ms = s.total_ms;
   r.time_indexed = true;
@@ -263,6 +261,9 @@ sim::PlanResponse RunPlanner::Impl::planClassic(const sim::PlanRequest& request)
   ++stats.valid_plans;
   if (projected) r.path.emplace_back(request.from.position);
   for (const geometry::Pose& pose : planner::toPath(path)) r.path.push_back(pose);
+  // Planned in position space: the hand turns from the measured orientation to the goal's in
+  // proportion to the distance travelled.
+  geometry::orientByProgress(r.path, request.from.orientation, request.goal.orientation);
   r.plan_time_ms = msSince(t0);
   return r;
 }

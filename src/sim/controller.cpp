@@ -62,6 +62,10 @@ void CartesianImpedanceController::setEquilibrium(const geometry::Pose& pose) {
   equilibrium_velocity_.setZero();
 }
 
+void CartesianImpedanceController::setEquilibriumOrientation(const Eigen::Quaterniond& orientation) {
+  equilibrium_.orientation = orientation.normalized();
+}
+
 void CartesianImpedanceController::setEquilibriumPosition(const Eigen::Vector3d& position,
                                                           const Eigen::Vector3d& velocity) {
   equilibrium_.position = position;

@@ -53,7 +53,7 @@ void writeCsvLog(const std::string& path, const ExecutionResult& result) {
   std::string out = "t";
   for (int i = 1; i <= kPandaDof; ++i) out += ",q" + std::to_string(i);
   for (int i = 1; i <= kPandaDof; ++i) out += ",tau" + std::to_string(i);
-  out += ",x,y,z,qx,qy,qz,qw,sx,sy,sz,contact,contacts,ee_clearance\n";
+  out += ",x,y,z,qx,qy,qz,qw,sx,sy,sz,sqx,sqy,sqz,sqw,contact,contacts,ee_clearance\n";
   out.reserve(out.size() + result.log.size() * 360);
   const auto put = [&out](double v) { out += util::format(",%.9g", v); };
   for (const ExecutionLogRow& row : result.log) {
@@ -63,6 +63,7 @@ void writeCsvLog(const std::string& path, const ExecutionResult& result) {
     const geometry::Vector7 pose = geometry::toVector(row.tcp);
     for (int i = 0; i < 7; ++i) put(pose[i]);
     for (int i = 0; i < 3; ++i) put(row.setpoint[i]);
+    for (const double v : row.setpoint_orientation.coeffs()) put(v);  // x, y, z, w
     out += row.contacts > 0 ? ",1" : ",0";
     out += "," + std::to_string(row.contacts);
     if (std::isfinite(row.ee_clearance)) {

@@ -164,10 +164,13 @@ public:
         state_rate_hz_(options.state_rate_hz) {}
 
   ExecutionResult run(const geometry::Pose& start) {
-    result_.reach = reachStart(sim_, controller_, geometry::Pose(start.position, options_.orientation), options_.reach);
+    const Eigen::Quaterniond orientation = options_.track_orientation ? start.orientation : options_.orientation;
+    result_.reach = reachStart(sim_, controller_, geometry::Pose(start.position, orientation), options_.reach);
     t0_ = sim_.time();
     const Clock::time_point wall0 = Clock::now();
     setpoint_ = controller_.equilibrium().position;
+    setpoint_orientation_ = controller_.equilibrium().orientation;
+    initial_orientation_ = sim_.tcpPose().orientation;
     previous_tcp_ = sim_.tcpPose().position;
     result_.ee_min_clearance = sim_.tcpClearance();
     result_.executed_path.push_back(previous_tcp_);
@@ -224,9 +227,7 @@ private:
       state_rate_hz_ = std::clamp(options_.speed_mps / std::max(spacing, 1e-9), 0.1, 1.0 / sim_.timestep());
     }
     if (!time_indexed) path = geometry::resampleAtSpacing(path, options_.speed_mps / state_rate_hz_);
-    std::vector<Eigen::Vector3d> states;
-    for (const geometry::Pose& p : path) states.push_back(p.position);
-    const int n = static_cast<int>(states.size());
+    const int n = static_cast<int>(path.size());
     const double period = 1.0 / state_rate_hz_;
 
     const int last = options_.replan ? std::min(options_.track_states, n - 1) : n - 1;
@@ -235,14 +236,16 @@ private:
     int entry = 0;
     double best = std::numeric_limits<double>::infinity();
     for (int k = 0; k <= last; ++k) {
-      const double d = (states[k] - setpoint_).norm();
+      const double d = (path[k].position - setpoint_).norm();
       if (d < best) {
         best = d;
         entry = k;
       }
     }
-    std::vector<Eigen::Vector3d> window{setpoint_};
-    for (int k = std::min(entry + 1, last); k <= last; ++k) window.push_back(states[k]);
+    geometry::Path window{geometry::Pose(setpoint_, setpoint_orientation_)};
+    for (int k = std::min(entry + 1, last); k <= last; ++k) window.push_back(path[k]);
+    if (!options_.track_orientation)
+      for (geometry::Pose& p : window) p.orientation = setpoint_orientation_;
 
     stream(window, period);
     if (stopped()) return;
@@ -254,7 +257,7 @@ private:
     }
   }
 
-  void stream(const std::vector<Eigen::Vector3d>& window, double period) {
+  void stream(const geometry::Path& window, double period) {
     const Clock::time_point wall0 = Clock::now();
     const double dt = sim_.timestep();
     const double duration = period * static_cast<double>(window.size() - 1);
@@ -263,8 +266,9 @@ private:
       const double t = std::min(duration, k * dt);
       const std::size_t j = std::min(window.size() - 2, static_cast<std::size_t>(t / period));
       const double u = std::clamp(t / period - static_cast<double>(j), 0.0, 1.0);
-      const Eigen::Vector3d p = window[j] + u * (window[j + 1] - window[j]);
-      controlStep(p, (window[j + 1] - window[j]) / period);
+      const Eigen::Vector3d& a = window[j].position;
+      const Eigen::Vector3d& b = window[j + 1].position;
+      controlStep(a + u * (b - a), (b - a) / period, window[j].orientation.slerp(u, window[j + 1].orientation));
     }
     result_.sim_wall_time_s += secondsSince(wall0);
   }
@@ -272,17 +276,23 @@ private:
   void hold(double seconds) {
     const Clock::time_point wall0 = Clock::now();
     const int steps = static_cast<int>(std::ceil(seconds / sim_.timestep() - 1e-9));
-    for (int k = 0; k < steps && !stopped(); ++k) controlStep(setpoint_, Eigen::Vector3d::Zero());
+    for (int k = 0; k < steps && !stopped(); ++k) controlStep(setpoint_, Eigen::Vector3d::Zero(), setpoint_orientation_);
     result_.sim_wall_time_s += secondsSince(wall0);
   }
 
-  void controlStep(const Eigen::Vector3d& setpoint, const Eigen::Vector3d& velocity) {
+  void controlStep(const Eigen::Vector3d& setpoint, const Eigen::Vector3d& velocity, const Eigen::Quaterniond& orientation) {
     setpoint_ = setpoint;
+    setpoint_orientation_ = orientation;
     controller_.setEquilibriumPosition(setpoint, velocity);
+    if (options_.track_orientation) controller_.setEquilibriumOrientation(orientation);
     sim_.step(controller_.torque(sim_));
     ++result_.control_steps;
 
-    const Eigen::Vector3d tcp = sim_.tcpPose().position;
+    const geometry::Pose tcp_pose = sim_.tcpPose();
+    const Eigen::Vector3d tcp = tcp_pose.position;
+    result_.max_orientation_error_rad =
+        std::max(result_.max_orientation_error_rad, geometry::rotationAngle(tcp_pose.orientation, controller_.equilibrium().orientation));
+    result_.max_turn_rad = std::max(result_.max_turn_rad, geometry::rotationAngle(tcp_pose.orientation, initial_orientation_));
     const int contacts = sim_.obstacleContacts();
     const double clearance = sim_.tcpClearance();
     if (contacts > 0) ++result_.arm_collisions;
@@ -299,7 +309,8 @@ private:
     }
     if (result_.control_steps % options_.path_decimation == 0) result_.executed_path.push_back(tcp);
     if (options_.record_log)
-      result_.log.push_back({sim_.time() - t0_, sim_.jointPositions(), tau, sim_.tcpPose(), setpoint, contacts, clearance});
+      result_.log.push_back(
+          {sim_.time() - t0_, sim_.jointPositions(), tau, tcp_pose, setpoint, controller_.equilibrium().orientation, contacts, clearance});
 
     const double t = sim_.time() - t0_;
     if ((tcp - goal_.position).norm() < options_.goal_tolerance_m) {
@@ -321,6 +332,8 @@ private:
   double t0_{0.0};
   double state_rate_hz_{0.0};
   Eigen::Vector3d setpoint_{Eigen::Vector3d::Zero()};
+  Eigen::Quaterniond setpoint_orientation_{Eigen::Quaterniond::Identity()};
+  Eigen::Quaterniond initial_orientation_{Eigen::Quaterniond::Identity()};
   Eigen::Vector3d previous_tcp_{Eigen::Vector3d::Zero()};
 };
 

@@ -40,6 +40,7 @@ struct LoopFlags {
   bool simplify = false;
   bool fresh_roadmap = false;
   bool ghost = false;
+  bool track_orientation = false;  ///< the command's default, set before add()
   std::string reach = "place";
 
   void add(CLI::App& cmd) {
@@ -61,6 +62,9 @@ struct LoopFlags {
     cmd.add_flag("--simplify", simplify, "Shortcut the classic planners' paths (OMPL's PathSimplifier)");
     cmd.add_flag("--fresh-roadmap", fresh_roadmap, "PRM builds a new roadmap every plan (default: keeps it)");
     cmd.add_flag("--ghost-obstacles", ghost, "Obstacles exert no force (contacts are still counted)");
+    cmd.add_flag("--track-orientation,!--fixed-orientation", track_orientation,
+                 "The hand follows the planned orientation, or holds the experiments' fixed one")
+        ->capture_default_str();
     cmd.add_option("--reach", reach, "How the arm gets to the start: place (IK, placed at rest) or move (driven from the ready pose)")
         ->check(CLI::IsMember({"place", "move"}))
         ->capture_default_str();
@@ -70,6 +74,7 @@ struct LoopFlags {
     eo.time_limit_s = time_limit;
     eo.speed_mps = speed;
     eo.track_states = track_states;
+    eo.track_orientation = track_orientation;
     eo.reach.mode = reach == "move" ? sim::ReachMode::MoveFromHome : sim::ReachMode::Place;
     po.classic_time_s = plan_time;
     po.max_plans = max_plans;
@@ -118,12 +123,13 @@ void addRun(CLI::App& app) {
   cmd->callback([opt]() {
     const scene::Scene scene = scene::loadScene(opt->scene);
     const std::string planner = plannerName(opt->planner, "--planner");
-    const auto [start, goal] = resolveQuery(scene, opt->query);
+    auto [start, goal] = resolveQuery(scene, opt->query);
     sim::ExecutorOptions eo;
     run::RunPlannerOptions po;
     sim::PandaModelOptions mo;
     opt->loop.apply(eo, po, mo);
     eo.path_decimation = opt->path_decimation;
+    start.orientation = goal.orientation = eo.orientation;
     po.sampler = opt->flags.resolve();
 
     std::shared_ptr<const sampling::DiffusionSampler> sampler;
@@ -184,6 +190,7 @@ void addExperiment(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   auto& e = opt->experiment;
   auto* cmd = app.add_subcommand("experiment", "The paper's real-world experiment on the simulated Panda: table and figures into RESULTS.md");
+  opt->loop.track_orientation = e.executor.track_orientation;
   cmd->add_option("--scene-dir", e.scene_dir, "Directory of scene files <scene>.yaml")->capture_default_str();
   cmd->add_option("--scenes", e.scenes, "Scenes, comma-separated")->delimiter(',')->capture_default_str();
   cmd->add_option("--models-root", e.models_root, "Directory with <scene>/dense.ckpt and <scene>/sparse.ckpt")

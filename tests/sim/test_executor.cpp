@@ -123,6 +123,45 @@ TEST(SimExecutor, WholePathWithoutReplanning) {
   EXPECT_NEAR(r.time_to_goal_s, 4.0, 0.3);
 }
 
+// A planner that turns the hand: positions on the straight line, orientations slerped by
+// progress from the measured TCP's to the goal's.
+PlanCallback turningLine() {
+  return [](const PlanRequest& request) {
+    PlanResponse response;
+    response.path = samples({request.from.position, request.goal.position}, 128);
+    geometry::orientByProgress(response.path, request.from.orientation, request.goal.orientation);
+    return response;
+  };
+}
+
+TEST(SimExecutor, TracksThePlannedOrientationWhenAskedAndHoldsItOtherwise) {
+  const Eigen::Quaterniond q0 = experimentTcpOrientation();
+  const Eigen::Quaterniond q1 = Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ())) * q0;
+  const geometry::Pose start(kStart, q0), goal(kGoal, q1);
+  ExecutorOptions options;
+  options.record_log = true;
+  {
+    Simulator sim(testing::freeScene());
+    const ExecutionResult held = execute(sim, turningLine(), start, goal, options);
+    EXPECT_TRUE(held.reached);
+    EXPECT_LT(held.max_turn_rad, 0.05) << "the fixed orientation setpoint let the hand turn";
+  }
+  options.track_orientation = true;
+  Simulator sim(testing::freeScene());
+  const ExecutionResult turned = execute(sim, turningLine(), start, goal, options);
+  print("free space, turning the hand by 0.6 rad", turned);
+  std::cout << "[ figures ] max turn " << turned.max_turn_rad << " rad, max orientation error "
+            << turned.max_orientation_error_rad << " rad\n";
+  EXPECT_TRUE(turned.reached);
+  // Reached once the position is within 1 cm: most of the turn is done by then.
+  EXPECT_GT(turned.max_turn_rad, 0.5);
+  EXPECT_LT(turned.max_turn_rad, 0.65);
+  EXPECT_LT(turned.max_orientation_error_rad, 0.12);  // 0.091 rad measured: 10 Nm/rad lags the turn
+  const ExecutionLogRow& last = turned.log.back();
+  EXPECT_LT(geometry::rotationAngle(last.setpoint_orientation, last.tcp.orientation), 0.1);
+  EXPECT_GT(geometry::rotationAngle(last.setpoint_orientation, q0), 0.5);
+}
+
 TEST(SimExecutor, GeometricPathsAreTimeParameterisedAtTheSpeed) {
   Simulator sim(testing::freeScene());
   const scene::CollisionWorld world(testing::freeScene());
@@ -223,7 +262,7 @@ TEST(SimExecutor, WritesJsonAndAFullCsvLog) {
   std::string header, line;
   std::getline(csv, header);
   EXPECT_EQ(header.rfind("t,q1,q2,q3,q4,q5,q6,q7,tau1,", 0), 0u) << header;
-  EXPECT_NE(header.find(",x,y,z,qx,qy,qz,qw,sx,sy,sz,contact,contacts,ee_clearance"), std::string::npos);
+  EXPECT_NE(header.find(",x,y,z,qx,qy,qz,qw,sx,sy,sz,sqx,sqy,sqz,sqw,contact,contacts,ee_clearance"), std::string::npos);
   std::size_t rows = 0;
   while (std::getline(csv, line)) {
     ++rows;

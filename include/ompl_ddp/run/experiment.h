@@ -30,7 +30,12 @@ struct ExperimentOptions {
   std::uint64_t seed{1};
   std::uint64_t query_seed{1};
   RunPlannerOptions planner{};
-  sim::ExecutorOptions executor{};
+  /// Tracks the planned orientation (track_orientation), so a turning hand shows in the loop.
+  sim::ExecutorOptions executor = [] {
+    sim::ExecutorOptions o;
+    o.track_orientation = true;
+    return o;
+  }();
   sim::PandaModelOptions model{};
   /// Planners whose first run in each scene (first pair, first seed) is recorded and filmed.
   std::vector<std::string> frame_planners;

@@ -81,9 +81,10 @@ struct RunPlannerStats {
 };
 
 /// A planner callback for `execute` with its statistics, one object per run (its plan count
-/// sets the seeds; PRM's roadmap lives as long as it). The executor only tracks positions:
-/// the diffusion planner plans with the scene's default orientation, the classic ones in the
-/// scene's position space (planner::makePositionSpace).
+/// sets the seeds; PRM's roadmap lives as long as it). The diffusion planner plans from the
+/// measured TCP pose to the goal pose in SE(3); the classic ones plan in the scene's position
+/// space (planner::makePositionSpace) and turn the hand from the measured orientation to the
+/// goal's in proportion to the distance travelled.
 OMPL_DDP_JSON_FIELDS(RunPlannerOptions, sampler, classic_time_s, keep_prm_roadmap, simplify, planning_margin_m, max_plans,
                      stall_plans, stall_distance_m)
 OMPL_DDP_JSON_FIELDS(RunPlannerStats, plans, valid_plans, failed_plans, projected_starts, refused_calls, stalled,
@@ -101,7 +102,7 @@ public:
   RunPlanner(const RunPlanner&) = delete;
   RunPlanner& operator=(const RunPlanner&) = delete;
 
-  /// Plans from request.from to request.goal (positions). Empty path = failure.
+  /// Plans from request.from to request.goal. Empty path = failure.
   sim::PlanResponse plan(const sim::PlanRequest& request);
   /// A callback that calls plan(); it refers to this object, which must outlive its use.
   sim::PlanCallback callback();

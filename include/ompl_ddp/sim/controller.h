@@ -46,6 +46,8 @@ public:
   void reset(const Simulator& sim);
 
   void setEquilibrium(const geometry::Pose& pose);
+  /// Moves the equilibrium orientation (normalised); the position setpoint is held as it is.
+  void setEquilibriumOrientation(const Eigen::Quaterniond& orientation);
   /// Moves the equilibrium position; the orientation setpoint is held as it is.
   void setEquilibriumPosition(const Eigen::Vector3d& position,
                               const Eigen::Vector3d& velocity = Eigen::Vector3d::Zero());

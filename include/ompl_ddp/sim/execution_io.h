@@ -30,7 +30,7 @@ OMPL_DDP_JSON_FIELDS(ImpedanceOptions, translational_stiffness, rotational_stiff
                      limit_torque_rate, max_torque_rate, velocity_feedforward)
 OMPL_DDP_JSON_FIELDS(ReachOptions, mode, ik, joint_speed_fraction, joint_stiffness, settle_time_s, max_settle_time_s,
                      position_tolerance)
-OMPL_DDP_JSON_FIELDS(ExecutorOptions, controller, reach, orientation, track_states, replan, speed_mps, state_rate_hz,
+OMPL_DDP_JSON_FIELDS(ExecutorOptions, controller, reach, orientation, track_orientation, track_states, replan, speed_mps, state_rate_hz,
                      geometric_spacing_m, goal_tolerance_m, time_limit_s, final_hold_s, max_planner_failures,
                      path_decimation, record_log)
 OMPL_DDP_JSON_FIELDS(PandaModelOptions, timestep, solid_obstacles, floor, joint_limit_timeconst, finger_offset,
@@ -43,7 +43,7 @@ OMPL_DDP_JSON_FIELDS(ReachResult, q_ik, ik_converged, position_error_m, orientat
 // (+inf), time_to_goal_s when the goal was not reached (NaN).
 OMPL_DDP_JSON_FIELDS(ExecutionResult, reached, stop_reason, control_steps, arm_collisions, ee_collisions, ee_min_clearance,
                      replans, planner_failures, sim_time_s, wall_time_s, sim_wall_time_s, time_to_goal_s, path_length_m,
-                     final_goal_distance_m, max_tracking_error_m, max_joint_velocity_ratio, max_torque_ratio, state_rate_hz,
+                     final_goal_distance_m, max_tracking_error_m, max_orientation_error_rad, max_turn_rad, max_joint_velocity_ratio, max_torque_ratio, state_rate_hz,
                      plan_time_ms, executed_path, reach)
 
 /// The result's fields (above) and the derived real_time_factor and

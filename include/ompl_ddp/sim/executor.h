@@ -23,8 +23,8 @@ struct PlanRequest {
 };
 
 struct PlanResponse {
-  /// The path, from (about) `from` to the goal. Only positions are tracked; the orientation
-  /// setpoint stays fixed. Empty means the planner failed.
+  /// The path, from (about) `from` to the goal. Its orientations are tracked only with
+  /// ExecutorOptions::track_orientation. Empty means the planner failed.
   std::vector<geometry::Pose> path;
   /// Planning time the planner reports (ms); < 0: the executor's own wall-clock measurement
   /// of the callback is used.
@@ -82,9 +82,13 @@ ReachResult reachStart(Simulator& sim, CartesianImpedanceController& controller,
 struct ExecutorOptions {
   ImpedanceOptions controller{};
   ReachOptions reach{};
-  /// The fixed TCP orientation of the run (start and setpoints); the planners' orientations
-  /// are ignored.
+  /// The fixed TCP orientation of the run (start and setpoints) when track_orientation is off;
+  /// the planners' orientations are then ignored.
   Eigen::Quaterniond orientation{experimentTcpOrientation()};
+  /// true: the robot starts at the start pose's own orientation and the orientation setpoint
+  /// follows the planned path's orientations (slerped between streamed states, as positions are
+  /// interpolated), so a path that turns the hand turns it in the loop.
+  bool track_orientation{false};
   int track_states{64};  ///< m: states streamed before replanning
   /// false: plan once and stream the whole path, then hold its last state.
   bool replan{true};
@@ -117,6 +121,7 @@ struct ExecutionLogRow {
   Vector7d tau{Vector7d::Zero()};  ///< applied joint torques (Nm)
   geometry::Pose tcp;
   Eigen::Vector3d setpoint{Eigen::Vector3d::Zero()};
+  Eigen::Quaterniond setpoint_orientation{Eigen::Quaterniond::Identity()};
   int contacts{0};  ///< robot-obstacle contacts in this step
   double ee_clearance{0.0};  ///< m, of the TCP sphere; +inf without obstacles
 };
@@ -154,6 +159,8 @@ struct ExecutionResult {
   double path_length_m{0.0};    ///< length of the executed TCP path (every control step)
   double final_goal_distance_m{0.0};
   double max_tracking_error_m{0.0};  ///< largest |setpoint - TCP| during the task
+  double max_orientation_error_rad{0.0};  ///< largest angle between TCP and orientation setpoint
+  double max_turn_rad{0.0};  ///< largest angle of the TCP from its orientation when the task began
   double max_joint_velocity_ratio{0.0};  ///< largest |dq_i| / velocity limit_i
   double max_torque_ratio{0.0};          ///< largest |tau_i| / torque limit_i
   double state_rate_hz{0.0};             ///< the streaming rate used
@@ -169,7 +176,7 @@ struct ExecutionResult {
 };
 
 /// Runs the task start -> goal with `planner` on `sim`: reachStart (from the ready pose, at
-/// rest, orientation = ExecutorOptions::orientation), then plan, stream, replan until reached
+/// rest, orientation = ExecutorOptions::orientation, or `start`'s with track_orientation), then plan, stream, replan until reached
 /// or out of time. Exceptions from the planner propagate. Throws std::invalid_argument for bad
 /// options or non-finite poses, std::runtime_error if the start cannot be reached, and
 /// SimulationError if the simulation diverges.
