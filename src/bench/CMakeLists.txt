@@ -2,7 +2,6 @@
 # document behind `ddp report`.
 ompl_ddp_library(ompl_ddp_bench
   ompl_bench.cpp
-  model_description.cpp
   studies.cpp
   verdicts.cpp
   study_io.cpp

@@ -110,7 +110,7 @@ std::string perQueryTables(const SceneStudies& st, const char* id, bool show_ret
   return out + "</details>\n\n";
 }
 
-std::string modelName(const ModelDescription& m) { return fs::path(m.path).filename().string(); }
+std::string modelName(const model::ModelDescription& m) { return fs::path(m.path).filename().string(); }
 
 std::string sceneSection(const SceneStudies& st, const VerdictRules& rules, bool with_figures) {
   const std::string& name = st.scene.name;

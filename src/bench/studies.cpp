@@ -298,8 +298,8 @@ SceneStudies runSceneStudies(const sampling::DiffusionSampler& sampler, const St
   const std::vector<std::pair<std::string, std::vector<CellSpec>>> plan = {
       {kHorizonReturnId, studyCells(horizon_return)}, {kSparseHorizonId, studyCells(sparse_horizon)}, {kGoalRepeatsId, studyCells(goal_repeat)}};
   for (const auto& [id, specs] : plan) checkSpecs(id, specs, run);
-  if (models.dense) out.models.push_back(describeModel(*models.dense));
-  if (models.sparse) out.models.push_back(describeModel(*models.sparse));
+  if (models.dense) out.models.push_back(model::describeModel(*models.dense));
+  if (models.sparse) out.models.push_back(model::describeModel(*models.sparse));
   for (const auto& [id, specs] : plan) {
     const bool sparse = sampling::modelFor(specs.front().strategy) == scene::RewardType::Sparse;
     if (!(sparse ? models.sparse : models.dense)) {

@@ -20,13 +20,13 @@ namespace {
 
 double round5(double v) { return std::round(v * 1e5) / 1e5; }
 
-json modelJson(const ModelDescription& m) {
+json modelJson(const model::ModelDescription& m) {
   return {{"path", m.path},         {"file_hash", scene::formatHash(m.file_hash)}, {"parameters", m.parameters},
           {"train_steps", m.train_steps}, {"diffusion_steps", m.diffusion_steps}, {"base_dim", m.base_dim}};
 }
 
-ModelDescription modelFrom(const json& m) {
-  ModelDescription d;
+model::ModelDescription modelFrom(const json& m) {
+  model::ModelDescription d;
   d.path = m.at("path").get<std::string>();
   d.file_hash = std::stoull(m.at("file_hash").get<std::string>(), nullptr, 16);
   d.parameters = m.at("parameters").get<std::int64_t>();

@@ -5,6 +5,7 @@ ompl_ddp_library(ompl_ddp_model
   checkpoint.cpp
   config.cpp
   compute.cpp
+  model_description.cpp
   network.cpp
   normalizer.cpp
   schedule.cpp

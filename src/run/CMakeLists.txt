@@ -9,4 +9,4 @@ ompl_ddp_library(ompl_ddp_run
   experiment_tables.cpp
 )
 target_link_libraries(ompl_ddp_run PUBLIC ompl_ddp_planner ompl_ddp_sampling ompl_ddp_sim
-                      PRIVATE ompl_ddp_bench ompl_ddp_util nlohmann_json::nlohmann_json)
+                      PRIVATE ompl_ddp_util nlohmann_json::nlohmann_json)

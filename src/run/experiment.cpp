@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "ompl_ddp/bench/model_description.h"
+#include "ompl_ddp/model/model_description.h"
 #include "ompl_ddp/sampling/quality.h"
 #include "ompl_ddp/scene/world.h"
 #include "ompl_ddp/sim/kinematics.h"
@@ -76,7 +76,7 @@ std::vector<scene::Query> experimentPairs(const scene::Scene& scene, sim::Simula
 }
 
 std::string describe(const model::DiffusionModel& m) {
-  const bench::ModelDescription d = bench::describeModel(m);
+  const model::ModelDescription d = model::describeModel(m);
   return util::format("`%s` (%s, K = %d, dim %d, %lld parameters, %lld training steps, file hash %s)", d.path.c_str(),
                       scene::toString(m.info().reward), d.diffusion_steps, d.base_dim, static_cast<long long>(d.parameters),
                       static_cast<long long>(d.train_steps), scene::formatHash(d.file_hash).c_str());

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "ompl_ddp/bench/model_description.h"
+#include "ompl_ddp/model/model_description.h"
 #include "ompl_ddp/sampling/sampler.h"
 
 namespace ompl_ddp::bench {
@@ -148,7 +148,7 @@ struct SceneStudies {
   HorizonReturnStudy horizon_return;
   SparseHorizonStudy sparse_horizon;
   GoalRepeatStudy goal_repeat;
-  std::vector<ModelDescription> models;  ///< dense first, then sparse (those present)
+  std::vector<model::ModelDescription> models;  ///< dense first, then sparse (those present)
   std::vector<StudyResult> studies;      ///< the studies that ran (a missing model skips its study)
   std::vector<std::string> notes;        ///< e.g. which study was skipped and why
   double seconds{0};

@@ -1,11 +1,11 @@
-#include "ompl_ddp/bench/model_description.h"
+#include "ompl_ddp/model/model_description.h"
 
 #include "ompl_ddp/util/atomic_file.h"
 #include "ompl_ddp/util/hash.h"
 
-namespace ompl_ddp::bench {
+namespace ompl_ddp::model {
 
-ModelDescription describeModel(const model::DiffusionModel& m) {
+ModelDescription describeModel(const DiffusionModel& m) {
   ModelDescription d;
   d.path = m.path();
   d.file_hash = util::fnv1a(util::readFile(m.path()));
@@ -16,4 +16,4 @@ ModelDescription describeModel(const model::DiffusionModel& m) {
   return d;
 }
 
-}  // namespace ompl_ddp::bench
+}  // namespace ompl_ddp::model

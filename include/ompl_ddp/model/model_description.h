@@ -7,7 +7,7 @@
 
 #include "ompl_ddp/model/model.h"
 
-namespace ompl_ddp::bench {
+namespace ompl_ddp::model {
 
 /// What a checkpoint was: enough to name it in the report and to tell two apart.
 struct ModelDescription {
@@ -18,6 +18,6 @@ struct ModelDescription {
   int diffusion_steps{0};  ///< K
   int base_dim{0};
 };
-ModelDescription describeModel(const model::DiffusionModel& model);
+ModelDescription describeModel(const DiffusionModel& model);
 
-}  // namespace ompl_ddp::bench
+}  // namespace ompl_ddp::model
