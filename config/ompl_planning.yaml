@@ -19,7 +19,7 @@ planner_configs:
     return_condition: default           # scaled return c; default = dense -0.01, sparse 0
     start_repeats: 5
     goal_repeats: 5
-    cost_weight_ee: 0.001
+    cost_weight_ee: default             # cg 0.001, cfg-*+cg 0.00003
     cost_weight_collision: 0.03
     collision_margin: 0.03
     retime: 0                           # 1: free states spread evenly along the sampled path

@@ -28,7 +28,7 @@ const std::vector<SamplerParameter> kParameters{
     {"return_condition", &Options::return_condition, -1.5, 0.001, 0.5},
     {"start_repeats", &Options::start_repeats, 1, 1, 4095},
     {"goal_repeats", &Options::goal_repeats, 1, 1, 4095},
-    {"cost_weight_ee", &Options::cost_weight_ee, 0.0, 0.0001, 1e6},
+    {"cost_weight_ee", &Options::cost_weight_ee, 0.0, 0.00001, 1e6},
     {"cost_weight_collision", &Options::cost_weight_collision, 0.0, 0.0001, 1e6},
     {"collision_margin", &Options::collision_margin, 0.0, 0.001, 1.0},
     {"retime", &Options::retime},

@@ -74,6 +74,18 @@ scene::RewardType modelFor(Strategy s) {
   return (s == Strategy::CfgSparse || s == Strategy::CfgSparseCg) ? scene::RewardType::Sparse : scene::RewardType::Dense;
 }
 
+double endEffectorWeight(const SamplerOptions& o) {
+  switch (o.strategy) {
+    case Strategy::Cg:
+      return o.cost_weight_ee.value_or(1e-3);
+    case Strategy::CfgDenseCg:
+    case Strategy::CfgSparseCg:
+      return o.cost_weight_ee.value_or(3e-5);
+    default:
+      return 0.0;
+  }
+}
+
 void validate(const SamplerOptions& o) {
   const auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
   const auto finite = [&](double v, const char* name) {
@@ -105,10 +117,10 @@ void validate(const SamplerOptions& o) {
       bad("return_condition must be in [-1.5, 0.5] (scaled returns lie in [-1, 0]), got " + std::to_string(*o.return_condition));
     }
   }
-  finite(o.cost_weight_ee, "cost_weight_ee");
+  if (o.cost_weight_ee) finite(*o.cost_weight_ee, "cost_weight_ee");
   finite(o.cost_weight_collision, "cost_weight_collision");
   finite(o.collision_margin, "collision_margin");
-  if (o.cost_weight_ee < 0 || o.cost_weight_collision < 0) bad("cost weights must be >= 0");
+  if (o.cost_weight_ee.value_or(0.0) < 0 || o.cost_weight_collision < 0) bad("cost weights must be >= 0");
   if (o.collision_margin < 0 || o.collision_margin > 1) bad("collision_margin must be in [0, 1] m, got " + std::to_string(o.collision_margin));
 }
 
@@ -247,9 +259,8 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
   const int D = info.network.state_dim;
   const torch::Device device = m.impl().device;
   const bool cfg = o.strategy != Strategy::Cg;
-  const bool ee_cost = o.strategy == Strategy::Cg || o.strategy == Strategy::CfgDenseCg || o.strategy == Strategy::CfgSparseCg;
   const bool collision_cost = o.strategy == Strategy::Cg;
-  const CostWeights weights{ee_cost ? o.cost_weight_ee : 0.0, collision_cost ? o.cost_weight_collision : 0.0,
+  const CostWeights weights{endEffectorWeight(o), collision_cost ? o.cost_weight_collision : 0.0,
                             o.collision_margin};
   const bool guided = weights.end_effector > 0 || weights.collision > 0;
   const double c = o.return_condition.value_or(info.reward == scene::RewardType::Dense ? -0.01 : 0.0);

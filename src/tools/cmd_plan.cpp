@@ -26,7 +26,7 @@ void SamplerFlags::add(CLI::App& cmd, bool with_strategy) {
   cmd.add_option("--return-condition", return_condition, "Scaled return c (default: dense -0.01, sparse 0)");
   cmd.add_option("--start-repeats", options.start_repeats, "States pinned to the start")->capture_default_str();
   cmd.add_option("--goal-repeats", options.goal_repeats, "States pinned to the goal")->capture_default_str();
-  cmd.add_option("--cost-weight-ee", options.cost_weight_ee, "w_ee of the end-effector cost")->capture_default_str();
+  cmd.add_option("--cost-weight-ee", cost_weight_ee, "w_ee of the end-effector cost (default: cg 1e-3, cfg-*+cg 3e-5)");
   cmd.add_option("--cost-weight-collision", options.cost_weight_collision, "w_c of the collision cost (strategy cg)")->capture_default_str();
   cmd.add_option("--collision-margin", options.collision_margin, "Clearance (m) below which the collision cost acts")->capture_default_str();
   cmd.add_flag("--retime,!--no-retime", options.retime,
@@ -50,6 +50,7 @@ sampling::SamplerOptions SamplerFlags::resolve() {
     throw UsageError(std::string("--strategy: ") + e.what());
   }
   if (!std::isnan(return_condition)) options.return_condition = return_condition;
+  if (!std::isnan(cost_weight_ee)) options.cost_weight_ee = cost_weight_ee;
   try {
     sampling::validate(options);
   } catch (const std::invalid_argument& e) {

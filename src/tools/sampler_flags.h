@@ -14,6 +14,7 @@ struct SamplerFlags {
   sampling::SamplerOptions options;
   std::string strategy{"cg"};
   double return_condition{NAN};
+  double cost_weight_ee{NAN};  ///< unset: the strategy's default
   std::string device{"cpu"};
   int threads{1};
 

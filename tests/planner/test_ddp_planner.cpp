@@ -125,6 +125,17 @@ TEST(DdpPlanner, SetParamsFromAStringMapChangesItsBehaviour) {
   EXPECT_FALSE(ddp->getSamplerOptions().return_condition.has_value());
   ASSERT_TRUE(ddp->params().getParam("return_condition", value));
   EXPECT_EQ(value, "default");
+  // The end-effector weight: the strategy's own until set, "default" again when cleared.
+  ASSERT_TRUE(ddp->params().getParam("cost_weight_ee", value));
+  EXPECT_EQ(value, "default");
+  EXPECT_DOUBLE_EQ(ddp->getCostWeightEndEffector(), 3e-5);  // cfg-sparse+cg's
+  ASSERT_TRUE(ddp->params().setParam("strategy", "cg"));
+  EXPECT_DOUBLE_EQ(ddp->getCostWeightEndEffector(), 1e-3);
+  ASSERT_TRUE(ddp->params().setParam("cost_weight_ee", "0.002"));
+  EXPECT_DOUBLE_EQ(ddp->getCostWeightEndEffector(), 0.002);
+  ASSERT_TRUE(ddp->params().setParam("cost_weight_ee", "default"));
+  EXPECT_FALSE(ddp->getSamplerOptions().cost_weight_ee.has_value());
+  ASSERT_TRUE(ddp->params().setParam("strategy", "cfg-sparse+cg"));
   EXPECT_FALSE(ddp->getRetime());  // the default
   ASSERT_TRUE(ddp->params().setParam("retime", "1"));
   EXPECT_TRUE(ddp->getSamplerOptions().retime);

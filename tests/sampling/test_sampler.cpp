@@ -291,6 +291,23 @@ TEST(Sampler, LittleStartNoiseKeepsTheStraightSegment) {
   EXPECT_LT(little, 0.5 * full) << "from the segment " << little << " m, from noise " << full << " m";
 }
 
+TEST(SamplerOptions, EndEffectorWeightDefaultsByStrategyUnlessSet) {
+  sampling::SamplerOptions o;
+  const auto weight = [&](sampling::Strategy s) {
+    o.strategy = s;
+    return sampling::endEffectorWeight(o);
+  };
+  EXPECT_DOUBLE_EQ(weight(sampling::Strategy::Cg), 1e-3);
+  EXPECT_DOUBLE_EQ(weight(sampling::Strategy::CfgDenseCg), 3e-5);
+  EXPECT_DOUBLE_EQ(weight(sampling::Strategy::CfgSparseCg), 3e-5);
+  EXPECT_DOUBLE_EQ(weight(sampling::Strategy::CfgDense), 0.0);
+  EXPECT_DOUBLE_EQ(weight(sampling::Strategy::CfgSparse), 0.0);
+  o.cost_weight_ee = 0.02;
+  EXPECT_DOUBLE_EQ(weight(sampling::Strategy::Cg), 0.02);
+  EXPECT_DOUBLE_EQ(weight(sampling::Strategy::CfgSparseCg), 0.02);
+  EXPECT_DOUBLE_EQ(weight(sampling::Strategy::CfgDense), 0.0);  // no end-effector cost at all
+}
+
 TEST(SamplerOptions, ImpossibleValuesAreRefusedWithTheirName) {
   const auto message = [](const std::function<void(sampling::SamplerOptions&)>& edit) {
     sampling::SamplerOptions o;

@@ -105,7 +105,8 @@ public:
   void setGoalRepeats(int repeats);  ///< states pinned to the goal, in [1, 4095]
   int getGoalRepeats() const { return options_.goal_repeats; }
   void setCostWeightEndEffector(double w);  ///< w_ee in [0, 1e6]
-  double getCostWeightEndEffector() const { return options_.cost_weight_ee; }
+  /// The weight in use: the strategy's default while none was set (sampling::endEffectorWeight).
+  double getCostWeightEndEffector() const { return sampling::endEffectorWeight(options_); }
   void setCostWeightCollision(double w);  ///< w_c in [0, 1e6]
   double getCostWeightCollision() const { return options_.cost_weight_collision; }
   void setCollisionMargin(double metres);  ///< in [0, 1]

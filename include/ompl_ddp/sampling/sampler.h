@@ -32,6 +32,11 @@ std::vector<Strategy> allStrategies();
 /// The model a strategy samples from.
 scene::RewardType modelFor(Strategy s);
 
+struct SamplerOptions;
+/// The end-effector cost weight the sampler uses: SamplerOptions::cost_weight_ee, or the
+/// strategy's default when unset (0 for the strategies without the cost).
+double endEffectorWeight(const SamplerOptions& options);
+
 struct SamplerOptions {
   Strategy strategy{Strategy::CfgDense};
   int horizon{128};  ///< T: paths have T + 1 states
@@ -48,7 +53,10 @@ struct SamplerOptions {
   /// First states pinned to the start (five, as for the goal: docs/RESULTS.md, "goal repeats").
   int start_repeats{5};
   int goal_repeats{5};   ///< last states pinned to the goal
-  double cost_weight_ee{1e-3};
+  /// w_ee of the end-effector cost; unset = the strategy's default (endEffectorWeight): cg the
+  /// paper's 1e-3, cfg-dense+cg and cfg-sparse+cg 3e-5 (chosen on validation queries: at 1e-3
+  /// the cost pulls those paths through the obstacle, models/README.md).
+  std::optional<double> cost_weight_ee;
   double cost_weight_collision{3e-2};
   double collision_margin{0.03};  ///< metres; the collision cost acts below this clearance
   /// Re-time the sampled path: spread its free states evenly in arc length along the polyline
