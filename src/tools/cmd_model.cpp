@@ -7,6 +7,7 @@
 #include "ompl_ddp/model/compute.h"
 #include "ompl_ddp/model/model.h"
 #include "ompl_ddp/model/trainer.h"
+#include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/progress.h"
 
 namespace ompl_ddp::cli {
@@ -117,7 +118,7 @@ void printModelInfo(const std::string& path) {
     std::printf("  network: unet, dim %d, mults %s, kernel %d, %lld parameters; K = %d cosine\n", i.network.base_dim,
                 mults.c_str(), i.network.kernel, static_cast<long long>(i.parameters), i.train.diffusion_steps);
   }
-  const std::string gamma = i.train.loss_weighting == model::LossWeighting::MinSnr ? " gamma " + std::to_string(i.train.min_snr_gamma) : "";
+  const std::string gamma = i.train.loss_weighting == model::LossWeighting::MinSnr ? util::format(" gamma %g", i.train.min_snr_gamma) : "";
   std::printf("  states: %s (orientation: %s); predicts %s, loss weighting %s%s\n",
               i.orientation == model::OrientationMode::Progress ? "x y z" : "x y z qx qy qz qw", model::toString(i.orientation),
               model::toString(i.train.prediction), model::toString(i.train.loss_weighting), gamma.c_str());
