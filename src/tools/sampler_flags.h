@@ -12,7 +12,7 @@ namespace ompl_ddp::cli {
 
 struct SamplerFlags {
   sampling::SamplerOptions options;
-  std::string strategy{"cg"};
+  std::string strategy{sampling::toString(sampling::SamplerOptions{}.strategy)};  ///< the sampler's default
   double return_condition{NAN};
   double cost_weight_ee{NAN};  ///< unset: the strategy's default
   std::string device{"cpu"};

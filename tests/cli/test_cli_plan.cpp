@@ -35,9 +35,18 @@ TEST(CliPlan, JsonHasTheDocumentedFields) {
   EXPECT_GT(j["length"].get<double>(), 0.39);
 }
 
+TEST(CliPlan, DefaultsAreCfgDenseWithTheModelsOwnTiming) {
+  const auto r = runCommand(plan("--start \"0.4 -0.2 0.55\" --goal \"0.4 0.2 0.55\" --seed 2 --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["strategy"], "cfg-dense");
+  EXPECT_FALSE(j["retimed"].get<bool>());
+  EXPECT_EQ(j["goal_gap"], j["model_goal_gap"]);
+}
+
 TEST(CliPlan, NoRetimeKeepsTheModelsTiming) {
   const std::string query = "--start \"0.4 -0.2 0.55\" --goal \"0.4 0.2 0.55\" --strategy cfg-dense --seed 2 --json";
-  const auto timed = runCommand(plan(query));
+  const auto timed = runCommand(plan(query + " --retime"));
   const auto raw = runCommand(plan(query + " --no-retime"));
   ASSERT_EQ(timed.exit_code, 0) << timed.output;
   ASSERT_EQ(raw.exit_code, 0) << raw.output;
