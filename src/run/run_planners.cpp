@@ -97,6 +97,18 @@ void validate(const RunPlannerOptions& o) {
   if (!(std::isfinite(o.stall_distance_m) && o.stall_distance_m > 0.0))
     throw std::invalid_argument("RunPlannerOptions: stall_distance_m = " + std::to_string(o.stall_distance_m) +
                                 " must be > 0");
+  if (o.min_horizon < 0 || o.min_horizon > o.sampler.horizon)
+    throw std::invalid_argument("RunPlannerOptions: min_horizon = " + std::to_string(o.min_horizon) + " must be in [0, " +
+                                std::to_string(o.sampler.horizon) + "] (the sampler's horizon)");
+  if (o.min_horizon > 0) {
+    sampling::SamplerOptions shortest = o.sampler;
+    shortest.horizon = o.min_horizon;
+    try {
+      sampling::validate(shortest);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("RunPlannerOptions: min_horizon = " + std::to_string(o.min_horizon) + ": " + e.what());
+    }
+  }
 }
 
 struct RunPlanner::Impl {
@@ -106,6 +118,7 @@ struct RunPlanner::Impl {
   RunPlannerOptions options;
   RunPlannerStats stats;
   std::vector<Eigen::Vector3d> plan_origins;  // measured TCP of every plan
+  double first_distance{0.0};                 // d_0 of min_horizon
   // DDP
   std::shared_ptr<const sampling::DiffusionSampler> sampler;
   // classic
@@ -193,6 +206,14 @@ sim::PlanResponse RunPlanner::plan(const sim::PlanRequest& request) {
 sim::PlanResponse RunPlanner::Impl::planDiffusion(const sim::PlanRequest& request) {
   sampling::SamplerOptions so = options.sampler;
   so.seed = options.sampler.seed * 1000 + static_cast<std::uint64_t>(stats.plans);
+  if (options.min_horizon > 0) {
+    const double d = (request.goal.position - request.from.position).norm();
+    if (stats.plans == 0) first_distance = d;
+    if (first_distance > 0.0) {
+      const long h = std::lround(options.sampler.horizon * d / first_distance);
+      so.horizon = static_cast<int>(std::clamp<long>(h, options.min_horizon, options.sampler.horizon));
+    }
+  }
   const sampling::SampleResult s = sampler->sample(request.from, request.goal, so);
   sim::PlanResponse r;
   r.plan_time_ms = s.total_ms;

@@ -35,6 +35,7 @@ struct LoopFlags {
   double plan_time = 1.0;
   double speed = 0.1;
   int track_states = 64;
+  int min_horizon = 0;
   int max_plans = 50;
   double margin = 0.0;
   bool simplify = false;
@@ -52,6 +53,10 @@ struct LoopFlags {
         ->capture_default_str();
     cmd.add_option("--speed", speed, "TCP speed of the setpoints (m/s) on the first plan")->check(positiveNumber())->capture_default_str();
     cmd.add_option("--track-states", track_states, "m: states streamed before replanning")->check(positiveNumber())->capture_default_str();
+    cmd.add_option("--min-horizon", min_horizon,
+                   "DDP: 0 = every plan at --horizon; > 0 = the horizon shrinks with the distance left, down to this")
+        ->check(nonNegativeNumber())
+        ->capture_default_str();
     cmd.add_option("--max-plans", max_plans, "Plans per run; then the run stops (stop reason plan_budget)")
         ->check(positiveNumber())
         ->capture_default_str();
@@ -78,6 +83,7 @@ struct LoopFlags {
     eo.reach.mode = reach == "move" ? sim::ReachMode::MoveFromHome : sim::ReachMode::Place;
     po.classic_time_s = plan_time;
     po.max_plans = max_plans;
+    po.min_horizon = min_horizon;
     po.planning_margin_m = margin;
     po.simplify = simplify;
     po.keep_prm_roadmap = !fresh_roadmap;

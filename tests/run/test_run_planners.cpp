@@ -121,6 +121,36 @@ TEST(RunPlanner, DiffusionStrategiesSampleTimeIndexedPathsFromTheTcpToTheGoal) {
   EXPECT_EQ(planner.stats().plans, 1);
 }
 
+TEST(RunPlanner, AMinimumHorizonShrinksThePlansWithTheDistanceLeft) {
+  const scene::Scene scene = scn1();
+  RunPlannerOptions options;
+  options.sampler.horizon = 64;
+  options.sampler.samples = 2;
+  options.sampler.steps = 4;
+  options.min_horizon = 20;
+  RunPlanner planner("cfg-dense", scene, tinySampler(scene), options);
+  const PlanRequest first = across(scene);  // 0.4 m
+  ASSERT_EQ(planner.plan(first).path.size(), 65u);
+  PlanRequest half = first;
+  half.from.position = first.goal.position + Eigen::Vector3d(0, -0.2, 0.15);  // 0.25 m: 64 x 0.625 = 40
+  EXPECT_EQ(planner.plan(half).path.size(), 41u);
+  PlanRequest near = first;
+  near.from.position = first.goal.position + Eigen::Vector3d(0, 0, 0.02);  // 3.2 states: the minimum
+  EXPECT_EQ(planner.plan(near).path.size(), 21u);
+
+  RunPlannerOptions fixed = options;
+  fixed.min_horizon = 0;
+  RunPlanner unchanged("cfg-dense", scene, tinySampler(scene), fixed);
+  unchanged.plan(first);
+  EXPECT_EQ(unchanged.plan(near).path.size(), 65u);
+
+  RunPlannerOptions bad = options;
+  bad.min_horizon = 65;
+  EXPECT_THROW(RunPlanner("cfg-dense", scene, tinySampler(scene), bad), std::invalid_argument);
+  bad.min_horizon = 8;  // 5 + 5 pinned states leave none free
+  EXPECT_THROW(RunPlanner("cfg-dense", scene, tinySampler(scene), bad), std::invalid_argument);
+}
+
 TEST(RunPlanner, DiffusionStrategiesNeedASamplerOfTheirSceneWithTheirModel) {
   const scene::Scene scene = scn1();
   EXPECT_THROW(RunPlanner("cfg-dense", scene, nullptr), std::invalid_argument);

@@ -58,6 +58,11 @@ struct RunPlannerOptions {
   /// stall_plans = 0 turns it off.
   int stall_plans{10};
   double stall_distance_m{0.01};
+  /// 0: every DDP plan samples sampler.horizon states. > 0: the horizon shrinks with the
+  /// distance left, so the plan's time steps keep the first plan's pace: plan k samples
+  /// h_k = round(h d_k / d_0) states, at least min_horizon (d = straight distance from the
+  /// measured TCP to the goal, d_0 that of the first plan, h = sampler.horizon).
+  int min_horizon{0};
 };
 
 /// Throws std::invalid_argument naming the option.
@@ -86,7 +91,7 @@ struct RunPlannerStats {
 /// space (planner::makePositionSpace) and turn the hand from the measured orientation to the
 /// goal's in proportion to the distance travelled.
 OMPL_DDP_JSON_FIELDS(RunPlannerOptions, sampler, classic_time_s, keep_prm_roadmap, simplify, planning_margin_m, max_plans,
-                     stall_plans, stall_distance_m)
+                     stall_plans, stall_distance_m, min_horizon)
 OMPL_DDP_JSON_FIELDS(RunPlannerStats, plans, valid_plans, failed_plans, projected_starts, refused_calls, stalled,
                      budget_exhausted)
 
