@@ -206,13 +206,16 @@ std::string sectionMarkdown(const ExperimentResult& r, const std::vector<std::st
         " s of simulated time pass.\n\n";
   md += "Command (" + util::formatDuration(r.seconds) + " on this 2-core machine):\n\n```\n" + o.command + "\n```\n\n";
   md += "Settings: diffusion planners h = " + std::to_string(so.horizon) + ", n = " + std::to_string(so.samples) +
-        " (best of n), " + std::to_string(so.steps) + " denoising steps, w = " + util::format("%g", so.guidance_scale) +
+        " (best of n), " + std::to_string(so.steps) + " denoising steps with " + std::to_string(so.harmonize) +
+        " harmonizing pass(es) each, w = " + util::format("%g", so.guidance_scale) + (so.retime ? ", re-timed" : ", no re-timing") +
+        (o.planner.min_horizon > 0 ? ", horizon shrinking with the distance left down to " + std::to_string(o.planner.min_horizon) : "") +
         "; classic planners (OMPL, position space, FCL validity checker) " + util::format("%g", o.planner.classic_time_s) +
         " s per plan (RRT* optimises path length for all of it, the others stop at their first solution" +
         (o.planner.keep_prm_roadmap ? "; PRM keeps its roadmap between plans" : "") +
         (o.planner.simplify ? "; paths shortcut" : "; paths not simplified") +
         "), their paths resampled at " + util::format("%g", o.executor.speed_mps) + " m/s; m = " +
-        std::to_string(o.executor.track_states) + " states tracked per plan; obstacles " +
+        std::to_string(o.executor.track_states) + " states tracked per plan; the hand " +
+        (o.executor.track_orientation ? "follows the planned orientation" : "holds a fixed orientation") + "; obstacles " +
         (o.model.solid_obstacles ? "solid (the robot is stopped by them)" : "ghosts (contacts counted, no forces)") +
         ". Simulated time / wall time over all runs: " + util::format("%.1f", wall_s > 0 ? sim_s / wall_s : 0.0) +
         " with planning, " + util::format("%.0f", sim_only_s > 0 ? sim_s / sim_only_s : 0.0) + " for simulation and control alone.\n\n";
