@@ -3,6 +3,7 @@
 ompl_ddp_library(ompl_ddp_sampling
   cost.cpp
   evaluate.cpp
+  option_table.cpp
   quality.cpp
   reverse_process.cpp
   sampler.cpp

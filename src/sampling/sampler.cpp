@@ -9,7 +9,9 @@
 
 #include "model/torch_model.h"
 #include "reverse_process.h"
+#include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/scene/reward.h"
+#include "ompl_ddp/util/format.h"
 
 namespace ompl_ddp::sampling {
 
@@ -88,40 +90,28 @@ double endEffectorWeight(const SamplerOptions& o) {
 
 void validate(const SamplerOptions& o) {
   const auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
-  const auto finite = [&](double v, const char* name) {
-    if (!std::isfinite(v)) bad(std::string(name) + " must be finite, got " + std::to_string(v));
+  // Every number against its range in the table of options.
+  const auto check = [&](const SamplerParameter& p, double v) {
+    if (!std::isfinite(v)) bad(std::string(p.name) + " must be finite, got " + util::format("%g", v));
+    if (v < p.low || v > p.high)
+      bad(std::string(p.name) + " must be in [" + util::format("%g", p.low) + ", " + util::format("%g", p.high) + "], got " +
+          util::format("%g", v));
   };
-  if (o.horizon < 2 || o.horizon > 4096) bad("horizon must be in [2, 4096], got " + std::to_string(o.horizon));
-  if (o.samples < 1 || o.samples > 1024) bad("samples must be in [1, 1024], got " + std::to_string(o.samples));
+  for (const SamplerParameter& p : samplerParameters()) {
+    if (const auto* f = std::get_if<int SamplerOptions::*>(&p.field)) check(p, o.**f);
+    if (const auto* f = std::get_if<double SamplerOptions::*>(&p.field)) check(p, o.**f);
+    if (const auto* f = std::get_if<std::optional<double> SamplerOptions::*>(&p.field)) {
+      if (o.**f) check(p, *(o.**f));
+    }
+  }
   if (static_cast<std::int64_t>(o.samples) * (o.horizon + 1) > kMaxBatchStates) {
     bad("samples x (horizon + 1) = " + std::to_string(static_cast<std::int64_t>(o.samples) * (o.horizon + 1)) +
         " states exceeds the limit of " + std::to_string(kMaxBatchStates) + " per batch (memory); use fewer samples or a shorter horizon");
   }
-  if (o.steps < 1) bad("steps must be >= 1, got " + std::to_string(o.steps));
-  if (o.start_repeats < 1) bad("start_repeats must be >= 1, got " + std::to_string(o.start_repeats));
-  if (o.goal_repeats < 1) bad("goal_repeats must be >= 1, got " + std::to_string(o.goal_repeats));
   if (o.start_repeats + o.goal_repeats >= o.horizon + 1) {
     bad("start_repeats + goal_repeats = " + std::to_string(o.start_repeats + o.goal_repeats) +
         " leaves no free state in a path of horizon " + std::to_string(o.horizon) + " (" + std::to_string(o.horizon + 1) + " states)");
   }
-  finite(o.eta, "eta");
-  if (o.eta < 0 || o.eta > 1) bad("eta must be in [0, 1], got " + std::to_string(o.eta));
-  if (o.harmonize < 0 || o.harmonize > 20) bad("harmonize must be in [0, 20], got " + std::to_string(o.harmonize));
-  finite(o.start_noise, "start_noise");
-  if (!(o.start_noise > 0) || o.start_noise > 1) bad("start_noise must be in (0, 1], got " + std::to_string(o.start_noise));
-  finite(o.guidance_scale, "guidance_scale");
-  if (o.guidance_scale < 0 || o.guidance_scale > 100) bad("guidance_scale must be in [0, 100], got " + std::to_string(o.guidance_scale));
-  if (o.return_condition) {
-    finite(*o.return_condition, "return_condition");
-    if (*o.return_condition < -1.5 || *o.return_condition > 0.5) {
-      bad("return_condition must be in [-1.5, 0.5] (scaled returns lie in [-1, 0]), got " + std::to_string(*o.return_condition));
-    }
-  }
-  if (o.cost_weight_ee) finite(*o.cost_weight_ee, "cost_weight_ee");
-  finite(o.cost_weight_collision, "cost_weight_collision");
-  finite(o.collision_margin, "collision_margin");
-  if (o.cost_weight_ee.value_or(0.0) < 0 || o.cost_weight_collision < 0) bad("cost weights must be >= 0");
-  if (o.collision_margin < 0 || o.collision_margin > 1) bad("collision_margin must be in [0, 1] m, got " + std::to_string(o.collision_margin));
 }
 
 ModelSet ModelSet::loadDirectory(const std::string& dir, const scene::Scene& scene, const std::string& device) {

@@ -161,5 +161,5 @@ TEST(ReportCli, UnknownQueryAndEmptyHorizonListExitWithAMessage) {
   EXPECT_NE(r.output.find("paths per cell must be in [1, 100000], got 0"), std::string::npos) << r.output;
   r = runCommand(base + " --steps 0");
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("steps must be >= 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("steps must be in [1, 100000], got 0"), std::string::npos) << r.output;
 }

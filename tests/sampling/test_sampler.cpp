@@ -322,14 +322,14 @@ TEST(SamplerOptions, ImpossibleValuesAreRefusedWithTheirName) {
   EXPECT_NE(message([](auto& o) { o.horizon = 1; }).find("horizon must be in [2, 4096], got 1"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.samples = 0; }).find("samples must be"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.samples = 1000; o.horizon = 4000; }).find("exceeds the limit"), std::string::npos);
-  EXPECT_NE(message([](auto& o) { o.steps = 0; }).find("steps must be >= 1"), std::string::npos);
+  EXPECT_NE(message([](auto& o) { o.steps = 0; }).find("steps must be in [1, 100000], got 0"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.goal_repeats = 129; }).find("leaves no free state"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.guidance_scale = NAN; }).find("guidance_scale must be finite"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.return_condition = 3.0; }).find("return_condition must be in"), std::string::npos);
-  EXPECT_NE(message([](auto& o) { o.cost_weight_ee = -1; }).find("cost weights"), std::string::npos);
+  EXPECT_NE(message([](auto& o) { o.cost_weight_ee = -1; }).find("cost_weight_ee must be in [0, 1e+06], got -1"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.eta = 2; }).find("eta must be in [0, 1]"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.harmonize = 21; }).find("harmonize must be in [0, 20], got 21"), std::string::npos);
-  EXPECT_NE(message([](auto& o) { o.start_noise = 0; }).find("start_noise must be in (0, 1]"), std::string::npos);
+  EXPECT_NE(message([](auto& o) { o.start_noise = 0; }).find("start_noise must be in [0.001, 1], got 0"), std::string::npos);
   EXPECT_EQ(message([](auto&) {}), "no error");
 }
 

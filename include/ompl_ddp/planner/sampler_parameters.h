@@ -1,8 +1,6 @@
-// The sampler's options by name, described once: one entry per field of
-// sampling::SamplerOptions with its name (DdpPlanner's parameter, the JSON key), the field and
-// the range it may take. DdpPlanner declares its parameters, checks its setters and reads and
-// writes their text through this table; the studies and the experiment write SamplerOptions as
-// JSON through it.
+// The sampler's options as OMPL parameters and JSON, through the one table of them
+// (sampling/option_table.h): DdpPlanner declares its parameters, checks its setters and reads
+// and writes their text here; the studies and the experiment write SamplerOptions as JSON.
 #pragma once
 
 #include <cstdint>
@@ -13,29 +11,15 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/sampling/sampler.h"
 
 namespace ompl_ddp::planner {
 
-/// One field of sampling::SamplerOptions.
-struct SamplerParameter {
-  using Options = sampling::SamplerOptions;
-  using Field = std::variant<sampling::Strategy Options::*, int Options::*, double Options::*,
-                             std::optional<double> Options::*, bool Options::*, std::uint64_t Options::*>;
-
-  const char* name{""};  ///< parameter name and JSON key
-  Field field{};
-  /// Integers and real numbers (also an optional one) lie in [low, high]; step is the step of
-  /// OMPL's range suggestion. Unused for the strategy, the flag and the seed (any 64-bit value).
-  double low{0};
-  double step{0};
-  double high{0};
-};
-
-/// Every field of SamplerOptions, in the order of the struct.
-const std::vector<SamplerParameter>& samplerParameters();
-/// The entry of that name; throws std::invalid_argument naming it.
-const SamplerParameter& samplerParameter(const std::string& name);
+/// The table lives in sampling/ (sampling::validate reads it); these names are its view here.
+using sampling::SamplerParameter;
+using sampling::samplerParameter;
+using sampling::samplerParameters;
 
 /// The range suggestion of the declared parameter: "low:step:high", or the strategy names
 /// separated by commas.
