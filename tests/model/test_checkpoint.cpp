@@ -35,6 +35,17 @@ void editMember(const std::string& from, const std::string& to, const std::strin
   util::writeFileAtomically(to, data::encodeNpz(members));
 }
 
+// The error loading a copy of `from` whose meta.json was edited by `f`, written to `to`.
+std::string errorWithEditedMeta(const std::string& from, const std::string& to,
+                                const std::function<void(nlohmann::json&)>& f) {
+  editMember(from, to, "meta.json", [&](std::string& text) {
+    auto j = nlohmann::json::parse(text);
+    f(j);
+    text = j.dump();
+  });
+  return errorOf(to);
+}
+
 }  // namespace
 
 TEST(Checkpoint, LoadsWithEverythingNeededToSample) {
@@ -89,12 +100,7 @@ TEST(Checkpoint, MismatchedHeaderOrTensorsAreRefused) {
   TempDir dir("ckpt_mismatch");
   const std::string good = tinyModels().dir + "/dense.ckpt";
   const auto editJson = [&](const std::string& out, const std::function<void(nlohmann::json&)>& f) {
-    editMember(good, dir.file(out), "meta.json", [&](std::string& text) {
-      auto j = nlohmann::json::parse(text);
-      f(j);
-      text = j.dump();
-    });
-    return errorOf(dir.file(out));
+    return errorWithEditedMeta(good, dir.file(out), f);
   };
   EXPECT_NE(editJson("layout.ckpt", [](auto& j) { j["info"]["state_layout"] = {"x", "y", "z", "qw", "qx", "qy", "qz"}; })
                 .find("state layout"),
@@ -164,12 +170,7 @@ TEST(Checkpoint, EqNetPositionModelLoadsSamplesAndIsRefusedWhenMismatched) {
 
   const std::string good = dir.file("eq.ckpt");
   const auto editJson = [&](const std::string& out, const std::function<void(nlohmann::json&)>& f) {
-    editMember(good, dir.file(out), "meta.json", [&](std::string& text) {
-      auto j = nlohmann::json::parse(text);
-      f(j);
-      text = j.dump();
-    });
-    return errorOf(dir.file(out));
+    return errorWithEditedMeta(good, dir.file(out), f);
   };
   EXPECT_NE(editJson("layout.ckpt", [](auto& j) { j["info"]["state_layout"] = {"x", "y", "z", "qx", "qy", "qz", "qw"}; })
                 .find("state layout"),

@@ -33,6 +33,15 @@ double minClearance(const scene::CollisionWorld& world, const std::vector<geomet
   return d;
 }
 
+// DDP options of a quick plan with the tiny models: horizon 64, `samples` paths, `steps` steps.
+RunPlannerOptions smallDiffusion(int samples, int steps) {
+  RunPlannerOptions o;
+  o.sampler.horizon = 64;
+  o.sampler.samples = samples;
+  o.sampler.steps = steps;
+  return o;
+}
+
 std::shared_ptr<const sampling::DiffusionSampler> tinySampler(const scene::Scene& scene) {
   return std::make_shared<const sampling::DiffusionSampler>(std::make_shared<const scene::CollisionWorld>(scene),
                                                             sampling::ModelSet::loadDirectory(tinyModels().dir, scene));
@@ -106,11 +115,7 @@ TEST(RunPlanner, TheBudgetOfPlansRefusesFurtherCalls) {
 
 TEST(RunPlanner, DiffusionStrategiesSampleTimeIndexedPathsFromTheTcpToTheGoal) {
   const scene::Scene scene = scn1();
-  RunPlannerOptions options;
-  options.sampler.horizon = 64;
-  options.sampler.samples = 3;
-  options.sampler.steps = 10;
-  RunPlanner planner("cfg-dense", scene, tinySampler(scene), options);
+  RunPlanner planner("cfg-dense", scene, tinySampler(scene), smallDiffusion(3, 10));
   EXPECT_TRUE(planner.isDiffusion());
   const PlanResponse r = planner.plan(across(scene));
   ASSERT_EQ(r.path.size(), 65u);
@@ -123,10 +128,7 @@ TEST(RunPlanner, DiffusionStrategiesSampleTimeIndexedPathsFromTheTcpToTheGoal) {
 
 TEST(RunPlanner, AMinimumHorizonShrinksThePlansWithTheDistanceLeft) {
   const scene::Scene scene = scn1();
-  RunPlannerOptions options;
-  options.sampler.horizon = 64;
-  options.sampler.samples = 2;
-  options.sampler.steps = 4;
+  RunPlannerOptions options = smallDiffusion(2, 4);
   options.min_horizon = 20;
   RunPlanner planner("cfg-dense", scene, tinySampler(scene), options);
   const PlanRequest first = across(scene);  // 0.4 m
