@@ -169,11 +169,13 @@ std::vector<geometry::Path> decodePaths(const torch::Tensor& x, const model::Nor
   const int n = static_cast<int>(x.size(0));
   const int D = static_cast<int>(x.size(1));
   const int L = static_cast<int>(x.size(2));
+  // Channels a positions-only model does not sample keep the start's values until decoded.
+  const geometry::Vector7 fill = normalizer.normalize(geometry::toVector(start));
   std::vector<geometry::Path> paths;
   for (int b = 0; b < n; ++b) {
     geometry::Path path(static_cast<std::size_t>(L));
     for (int t = 0; t < L; ++t) {
-      geometry::Vector7 v = normalizer.normalize(geometry::toVector(start));
+      geometry::Vector7 v = fill;
       for (int ch = 0; ch < D; ++ch) v[ch] = a[b][ch][t];
       v = normalizer.denormalize(v);
       if (v.tail<4>().norm() < 1e-9) v.tail<4>() = geometry::toVector(t > 0 ? path[static_cast<std::size_t>(t - 1)] : start).tail<4>();
