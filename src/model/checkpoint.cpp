@@ -38,6 +38,7 @@ nlohmann::json infoToJson(const ModelInfo& i) {
                 {"loss_weighting", toString(i.train.loss_weighting)}, {"min_snr_gamma", i.train.min_snr_gamma},
                 {"cosine_lr", i.train.cosine_lr},             {"max_free_pause", i.train.max_free_pause},
                 {"max_free_pause_start", i.train.max_free_pause_start},
+                {"sparse_margin", i.train.sparse_margin},
                 {"seed", i.train.seed}};
   j["schedule"] = "cosine";
   j["normalizer"] = {{"offset", std::vector<double>(i.normalizer.offset.data(), i.normalizer.offset.data() + 7)},
@@ -86,6 +87,7 @@ ModelInfo infoFromJson(const nlohmann::json& j) {
   i.train.cosine_lr = t.value("cosine_lr", false);
   i.train.max_free_pause = t.value("max_free_pause", 0);
   i.train.max_free_pause_start = t.value("max_free_pause_start", 0);
+  i.train.sparse_margin = t.value("sparse_margin", 0.0);
   i.orientation = orientationModeFromString(j.value("orientation", "model"));
   const auto off = j.at("normalizer").at("offset").get<std::vector<double>>();
   const auto sc = j.at("normalizer").at("scale").get<std::vector<double>>();

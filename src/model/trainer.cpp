@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ompl_ddp/data/dataset.h"
+#include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/progress.h"
 #include "torch_model.h"
 #include "training_data.h"
@@ -74,7 +75,7 @@ struct Adam {
 }  // namespace
 
 TrainingData prepareTrainingData(const data::Dataset& ds, const Normalizer& norm, scene::RewardType reward, double scale,
-                                 int state_dim) {
+                                 int state_dim, double sparse_margin) {
   const std::int64_t n = ds.paths;
   const int L = ds.states();
   torch::Tensor x = torch::from_blob(const_cast<float*>(ds.poses.data()), {n, L, 7}, torch::kFloat32).clone();
@@ -87,6 +88,12 @@ TrainingData prepareTrainingData(const data::Dataset& ds, const Normalizer& norm
   x = ((x - offset) / s).narrow(2, 0, state_dim).permute({0, 2, 1}).contiguous();
   const auto& r = reward == scene::RewardType::Dense ? ds.dense_reward : ds.sparse_reward;
   torch::Tensor rewards = torch::from_blob(const_cast<float*>(r.data()), {n, L}, torch::kFloat32).clone();
+  if (reward == scene::RewardType::Sparse && sparse_margin > 0) {
+    // d < margin  <=>  -exp(-a d) < -exp(-a margin); a collision's dense reward is -1, below both.
+    const torch::Tensor dense = torch::from_blob(const_cast<float*>(ds.dense_reward.data()), {n, L}, torch::kFloat32);
+    const double threshold = scene::denseReward(sparse_margin);
+    rewards = torch::where(dense < threshold, torch::full_like(rewards, -1.0), torch::zeros_like(rewards));
+  }
   torch::Tensor discounts = torch::pow(torch::full({1, L}, ds.meta.gamma, torch::kFloat64), torch::arange(L).view({1, L})).to(torch::kFloat32);
   return {x, rewards, discounts, scale, reward == scene::RewardType::Dense};
 }
@@ -183,6 +190,10 @@ void checkOptions(const TrainOptions& o) {
   if (o.train.pause_both < 0 || o.train.pause_both > 1) bad("--pause-both must be in [0, 1]");
   if (o.train.max_free_pause < 0) bad("--free-pause must be >= 0");
   if (o.train.max_free_pause_start < 0) bad("--free-pause-start must be >= 0");
+  if (!(o.train.sparse_margin >= 0) || o.train.sparse_margin > 0.1) {
+    bad("--sparse-margin must be in [0, 0.1] m, got " + util::format("%g", o.train.sparse_margin));
+  }
+  if (o.train.sparse_margin > 0 && o.reward != scene::RewardType::Sparse) bad("--sparse-margin needs --reward sparse");
   if (o.checkpoint_every < 1) bad("--checkpoint-every must be >= 1");
   if (o.snapshot_every < 0 || (o.snapshot_every > 0 && o.snapshot_every % o.checkpoint_every != 0)) {
     bad("--snapshot-every must be a multiple of --checkpoint-every (" + std::to_string(o.checkpoint_every) + ")");
@@ -219,10 +230,6 @@ TrainReport train(const TrainOptions& o) {
                                 std::to_string(info.train.max_free_pause) + " and --free-pause-start " +
                                 std::to_string(info.train.max_free_pause_start));
   }
-  const TrainingData td = prepareTrainingData(ds, info.normalizer, o.reward, info.return_scale, info.network.state_dim);
-  const std::int64_t n = ds.paths;
-  const std::int64_t L = ds.states();
-
   torch::manual_seed(info.train.seed);
   Denoiser net = makeDenoiser(info.network);
   Denoiser ema = makeDenoiser(info.network);
@@ -283,6 +290,11 @@ TrainReport train(const TrainOptions& o) {
   }
   info.parameters = parameterCount(*net);
   net->train();
+  // After a resume: the saved run's state channels and reward labels, not the command line's.
+  const TrainingData td = prepareTrainingData(ds, info.normalizer, o.reward, info.return_scale, info.network.state_dim,
+                                              info.train.sparse_margin);
+  const std::int64_t n = ds.paths;
+  const std::int64_t L = ds.states();
 
   const NoiseSchedule schedule = NoiseSchedule::cosine(info.train.diffusion_steps);
   torch::Tensor sqrt_ab = torch::empty({schedule.steps()});

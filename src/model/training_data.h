@@ -19,9 +19,11 @@ struct TrainingData {
   bool dense;
 };
 
-/// Normalised paths (their first `state_dim` channels) and per-state rewards of the chosen reward type.
+/// Normalised paths (their first `state_dim` channels) and per-state rewards of the chosen reward
+/// type; with a `sparse_margin` > 0 the sparse reward is -1 wherever the clearance is below it
+/// (read from the dense reward, which is -exp(-a d) outside the obstacles).
 TrainingData prepareTrainingData(const data::Dataset& ds, const Normalizer& norm, scene::RewardType reward, double scale,
-                                 int state_dim = 7);
+                                 int state_dim = 7, double sparse_margin = 0.0);
 
 /// The paths `idx` of a batch, those flagged in start_pause (B, 1) pausing s states at their
 /// start and those in goal_pause g states at their goal, after `free_pause` (B, 1; undefined = 0)

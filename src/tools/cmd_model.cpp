@@ -76,6 +76,9 @@ void addTrain(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--free-pause-start", opt->t.train.max_free_pause_start,
                   "Longest unmarked wait at the start after its known states (states; 0 = none)")
       ->capture_default_str();
+  cmd->add_option("--sparse-margin", opt->t.train.sparse_margin,
+                  "With --reward sparse: label states closer than this (m) to an obstacle as collisions")
+      ->capture_default_str();
   cmd->add_option("--seed", opt->t.train.seed, "Random seed")->capture_default_str();
   cmd->add_option("--checkpoint-every", opt->t.checkpoint_every, "Steps between checkpoints")->capture_default_str();
   cmd->add_option("--snapshot-every", opt->t.snapshot_every, "Keep a copy of the model every N steps as OUT.stepN (0 = none)")->capture_default_str();
@@ -126,6 +129,7 @@ void printModelInfo(const std::string& path) {
               static_cast<long long>(i.steps), util::formatDuration(i.train_seconds).c_str(), i.loss, i.train.batch,
               i.train.learning_rate, i.train.cosine_lr ? " (cosine decay)" : "", i.train.ema_decay, i.train.cond_dropout, i.train.inpaint_prob, i.train.max_inpaint, i.train.pause_both,
               i.train.max_free_pause, i.train.max_free_pause_start);
+  if (i.train.sparse_margin > 0) std::printf("  sparse reward margin: %g m\n", i.train.sparse_margin);
   std::printf("  data: %s\n  command: %s\n", i.data_file.c_str(), i.command.c_str());
 }
 

@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "../support/tiny_model.h"
@@ -88,6 +90,53 @@ TEST(Trainer, BadOptionsAreRefused) {
   o.train.pause_both = 0;
   o.data = dir.file("absent.npz");
   EXPECT_THROW(model::train(o), data::FormatError);
+}
+
+// The sparse margin relabels every state closer than the margin to an obstacle as a collision
+// (read from the dense reward, -exp(-a d)); states in collision stay -1, the others 0.
+TEST(TrainingData, SparseMarginLabelsNearStatesAsCollisions) {
+  const auto ds = data::readDataset(tinyModels().data);
+  const auto norm = model::Normalizer::fromWorkspace(ds.meta.workspace_min, ds.meta.workspace_max);
+  const double scale = scene::returnScale(ds.states());
+  const double margin = 0.02;
+  const auto plain = model::prepareTrainingData(ds, norm, scene::RewardType::Sparse, scale, 3);
+  const auto wide = model::prepareTrainingData(ds, norm, scene::RewardType::Sparse, scale, 3, margin);
+  int near = 0;
+  for (std::size_t i = 0; i < ds.dense_reward.size(); ++i) {
+    const double dense = ds.dense_reward[i];
+    const double clearance = dense <= -1.0 ? -1.0 : -std::log(-dense) / scene::kDenseRewardRate;
+    const float expected = clearance < margin ? -1.0f : 0.0f;
+    const float got = wide.rewards.view({-1})[static_cast<std::int64_t>(i)].item<float>();
+    const float paper = plain.rewards.view({-1})[static_cast<std::int64_t>(i)].item<float>();
+    // 1e-4 m of float rounding around the margin is allowed either way.
+    if (std::abs(clearance - margin) > 1e-4) {
+      ASSERT_EQ(got, expected) << "state " << i << " clearance " << clearance;
+    }
+    ASSERT_EQ(paper, ds.sparse_reward[i]);
+    if (paper == 0.0f && got == -1.0f) ++near;
+  }
+  EXPECT_GT(near, 0) << "the tiny data set has no state within " << margin << " m of the box";
+}
+
+TEST(Trainer, SparseMarginIsRecordedAndRefusedOutOfRange) {
+  TempDir dir("train_margin");
+  auto o = tinyTrainOptions(tinyModels().data, dir.file("m.ckpt"), scene::RewardType::Sparse, 3);
+  o.train.sparse_margin = 0.015;
+  model::train(o);
+  EXPECT_DOUBLE_EQ(model::readModelInfo(dir.file("m.ckpt")).train.sparse_margin, 0.015);
+  const auto refused = [&](double margin, scene::RewardType reward, const std::string& text) {
+    o.train.sparse_margin = margin;
+    o.reward = reward;
+    try {
+      model::train(o);
+      ADD_FAILURE() << "margin " << margin << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  refused(-0.01, scene::RewardType::Sparse, "--sparse-margin must be in [0, 0.1] m, got -0.01");
+  refused(0.5, scene::RewardType::Sparse, "--sparse-margin must be in [0, 0.1] m, got 0.5");
+  refused(0.01, scene::RewardType::Dense, "--sparse-margin needs --reward sparse");
 }
 
 TEST(TrainingBatch, PausedPathsStayAtTheirEndThenFollowTheLine) {

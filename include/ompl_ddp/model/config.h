@@ -107,6 +107,11 @@ struct TrainConfig {
   /// The same at the start: a start pause is followed by q more unmarked states at the start
   /// (q uniform in [0, max_free_pause_start]): the network learns to leave late rather than jump.
   int max_free_pause_start{0};
+  /// Sparse reward only: a state closer than this (m) to an obstacle is labelled as a collision
+  /// (reward -1) in training, so that the return the sampler asks for (0) means a clearance of
+  /// at least the margin rather than of a hair. Validity and selection still use the true
+  /// clearance. 0 = the paper's sparse reward.
+  double sparse_margin{0.0};
   std::uint64_t seed{0};
 };
 
