@@ -45,6 +45,8 @@ endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
+find_package(assimp REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -10,7 +10,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 
 packages=(build-essential cmake pkg-config git
-  libeigen3-dev libfcl-dev libccd-dev libyaml-cpp-dev zlib1g-dev nlohmann-json3-dev libcli11-dev
+  libeigen3-dev libfcl-dev libccd-dev liboctomap-dev libassimp-dev libyaml-cpp-dev zlib1g-dev nlohmann-json3-dev libcli11-dev
   libompl-dev ompl-demos libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libtorch-dev libopenblas0-openmp libmujoco-dev libqhull-dev
   libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libpng-dev

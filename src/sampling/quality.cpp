@@ -15,9 +15,8 @@ namespace {
 
 // Extent of an obstacle along one axis.
 std::pair<double, double> extentAlong(const scene::Obstacle& o, int axis) {
-  if (const auto* b = std::get_if<scene::Box>(&o)) return {b->min[axis], b->max[axis]};
-  const auto& sp = std::get<scene::Sphere>(o);
-  return {sp.center[axis] - sp.radius, sp.center[axis] + sp.radius};
+  const scene::Box b = scene::bounds(o);
+  return {b.min[axis], b.max[axis]};
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
-# scene: YAML scene files, the FCL world (signed distance, nearest points), rewards and returns.
+# scene: YAML scene files, mesh and octomap files, the FCL world (signed distance, nearest points), rewards and returns.
 ompl_ddp_library(ompl_ddp_scene
   scene.cpp
   world.cpp
+  obstacle_files.cpp
   reward.cpp
   shortest_path.cpp
   scene_json.cpp
 )
-target_link_libraries(ompl_ddp_scene PUBLIC ompl_ddp_geometry fcl nlohmann_json::nlohmann_json PRIVATE ompl_ddp_util yaml-cpp)
+target_link_libraries(ompl_ddp_scene PUBLIC ompl_ddp_geometry fcl nlohmann_json::nlohmann_json PRIVATE ompl_ddp_util yaml-cpp assimp::assimp ${OCTOMAP_LIBRARIES})
+target_include_directories(ompl_ddp_scene PRIVATE ${OCTOMAP_INCLUDE_DIRS})

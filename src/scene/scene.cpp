@@ -1,7 +1,9 @@
 #include "ompl_ddp/scene/scene.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -112,6 +114,13 @@ public:
 
   const std::string& origin() const { return origin_; }
 
+  /// A file named in the scene: relative names are taken from the scene file's folder.
+  std::string resolve(const std::string& file) const {
+    const std::filesystem::path f(file);
+    if (f.is_absolute() || origin_.empty() || origin_.front() == '<') return file;
+    return (std::filesystem::path(origin_).parent_path() / f).lexically_normal().string();
+  }
+
 private:
   std::string origin_;
 };
@@ -161,7 +170,7 @@ Scene parseNode(const YAML::Node& root, const Reader& r) {
     const YAML::Node o = obstacles[i];
     const std::string field = "obstacles[" + std::to_string(i) + "]";
     if (!o.IsMap()) r.fail(field, "expected a map, got " + Reader::describe(o), o);
-    if (!o["type"]) r.fail(field + ".type", "missing (box or sphere)", o);
+    if (!o["type"]) r.fail(field + ".type", "missing (box, sphere, mesh or octomap)", o);
     const std::string type = r.text(o["type"], field + ".type");
     Eigen::Vector3d lo;
     Eigen::Vector3d hi;
@@ -175,19 +184,54 @@ Scene parseNode(const YAML::Node& root, const Reader& r) {
                  o);
         }
       }
-      lo = b.min;
-      hi = b.max;
       s.obstacles.emplace_back(b);
     } else if (type == "sphere") {
       r.checkKeys(o, field, {"type", "center", "radius"}, {"center", "radius"});
       Sphere sp{r.vec3(o["center"], field + ".center"), r.scalar(o["radius"], field + ".radius")};
       if (!(sp.radius > 0)) r.fail(field + ".radius", "must be > 0, got " + number(sp.radius), o["radius"]);
-      lo = sp.center.array() - sp.radius;
-      hi = sp.center.array() + sp.radius;
       s.obstacles.emplace_back(sp);
+    } else if (type == "mesh") {
+      r.checkKeys(o, field, {"type", "file", "position", "orientation", "scale"}, {"file"});
+      Mesh m;
+      m.file = r.text(o["file"], field + ".file");
+      m.path = r.resolve(m.file);
+      if (o["position"]) m.position = r.vec3(o["position"], field + ".position");
+      if (o["orientation"]) m.orientation = r.quaternion(o["orientation"], field + ".orientation");
+      if (o["scale"]) {
+        const YAML::Node sc = o["scale"];
+        if (sc.IsScalar()) {
+          m.scale.setConstant(r.scalar(sc, field + ".scale"));
+        } else {
+          m.scale = r.vec3(sc, field + ".scale");
+        }
+        for (int k = 0; k < 3; ++k) {
+          if (!(m.scale[k] > 0)) r.fail(field + ".scale", "must be > 0, got " + number(m.scale[k]), sc);
+        }
+      }
+      try {
+        m.geometry = readMeshFile(m.path, m.position, m.orientation, m.scale);
+      } catch (const SceneError& e) {
+        r.fail(field + ".file", e.what(), o["file"]);
+      }
+      s.obstacles.emplace_back(m);
+    } else if (type == "octomap") {
+      r.checkKeys(o, field, {"type", "file", "position"}, {"file"});
+      Octomap m;
+      m.file = r.text(o["file"], field + ".file");
+      m.path = r.resolve(m.file);
+      if (o["position"]) m.position = r.vec3(o["position"], field + ".position");
+      try {
+        m.map = readOctomapFile(m.path, m.position);
+      } catch (const SceneError& e) {
+        r.fail(field + ".file", e.what(), o["file"]);
+      }
+      s.obstacles.emplace_back(m);
     } else {
-      r.fail(field + ".type", "expected \"box\" or \"sphere\", got \"" + type + "\"", o["type"]);
+      r.fail(field + ".type", "expected \"box\", \"sphere\", \"mesh\" or \"octomap\", got \"" + type + "\"", o["type"]);
     }
+    const Box extent = bounds(s.obstacles.back());
+    lo = extent.min;
+    hi = extent.max;
     // An obstacle that does not reach into the workspace is almost always a unit or sign
     // mistake (millimetres for metres); refuse it rather than plan around nothing.
     for (int k = 0; k < 3; ++k) {
@@ -242,6 +286,42 @@ void checkQueriesFree(const Scene& s) {
 
 }  // namespace
 
+Box bounds(const Obstacle& obstacle) {
+  if (const auto* b = std::get_if<Box>(&obstacle)) return *b;
+  if (const auto* sp = std::get_if<Sphere>(&obstacle)) {
+    return {sp->center.array() - sp->radius, sp->center.array() + sp->radius};
+  }
+  if (const auto* m = std::get_if<Mesh>(&obstacle)) return {m->geometry->min, m->geometry->max};
+  const auto& map = *std::get<Octomap>(obstacle).map;
+  return {map.min, map.max};
+}
+
+std::vector<std::vector<int>> connectedPieces(const TriangleMesh& mesh) {
+  std::vector<int> parent(mesh.vertices.size());
+  for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);
+  const auto root = [&parent](int v) {
+    while (parent[static_cast<std::size_t>(v)] != v) v = parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+    return v;
+  };
+  for (const auto& t : mesh.triangles) {
+    parent[static_cast<std::size_t>(root(t[1]))] = root(t[0]);
+    parent[static_cast<std::size_t>(root(t[2]))] = root(t[0]);
+  }
+  std::map<int, std::size_t> piece_of_root;
+  std::vector<std::vector<int>> pieces;
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const auto [it, added] = piece_of_root.try_emplace(root(mesh.triangles[i][0]), pieces.size());
+    if (added) pieces.emplace_back();
+    pieces[it->second].push_back(static_cast<int>(i));
+  }
+  return pieces;
+}
+
+const char* typeName(const Obstacle& obstacle) {
+  constexpr const char* names[] = {"box", "sphere", "mesh", "octomap"};
+  return names[obstacle.index()];
+}
+
 bool Scene::inWorkspace(const Eigen::Vector3d& p) const {
   return (p.array() >= workspace_min.array()).all() && (p.array() <= workspace_max.array()).all();
 }
@@ -257,11 +337,23 @@ std::uint64_t Scene::geometryHash() const {
       canon << "box:";
       put(b->min);
       put(b->max);
-    } else {
-      const auto& sp = std::get<Sphere>(o);
+    } else if (const auto* sp = std::get_if<Sphere>(&o)) {
       canon << "sphere:";
-      put(sp.center);
-      canon << number(sp.radius) << ';';
+      put(sp->center);
+      canon << number(sp->radius) << ';';
+    } else if (const auto* m = std::get_if<Mesh>(&o)) {
+      // The triangles as placed in the world, not the file's name: the same file moved is
+      // another geometry, a copy of it elsewhere is the same.
+      canon << "mesh:" << m->geometry->vertices.size() << ',' << m->geometry->triangles.size() << ';';
+      for (const auto& v : m->geometry->vertices) put(v);
+      for (const auto& t : m->geometry->triangles) canon << t[0] << ',' << t[1] << ',' << t[2] << ';';
+    } else {
+      const auto& map = *std::get<Octomap>(o).map;
+      canon << "octomap:" << map.cells.size() << ';';
+      for (const auto& c : map.cells) {
+        put(c.min);
+        put(c.max);
+      }
     }
   }
   return util::fnv1a(canon.str());

@@ -1,81 +1,282 @@
 #include "ompl_ddp/scene/world.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include <fcl/fcl.h>
+#include <fcl/geometry/octree/octree.h>
+#include <octomap/OcTree.h>
 
 namespace ompl_ddp::scene {
 
-struct CollisionWorld::Impl {
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles;
-  std::shared_ptr<fcl::Sphered> probe;  // radius 0: FCL's sphere routines are exact for a point
+namespace {
+
+// The closest point of triangle (a, b, c) to p, and which of its features holds it: 0 the face,
+// 1..3 the edges ab, bc, ca, 4..6 the vertices a, b, c (Ericson, Real-Time Collision Detection 5.1.5).
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                  const Eigen::Vector3d& c, int& feature) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return feature = 4, a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return feature = 5, b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return feature = 1, a + (d1 / (d1 - d3)) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return feature = 6, c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return feature = 3, a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return feature = 2, b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  feature = 0;
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Angle-weighted pseudo-normals of a closed mesh's faces, edges and vertices (Bærentzen and
+// Aanæs 2005): p lies inside exactly when (p - q) . n < 0, with q its closest surface point and
+// n the pseudo-normal of the feature that holds q.
+struct PseudoNormals {
+  std::vector<Eigen::Vector3d> face;
+  std::vector<std::array<Eigen::Vector3d, 3>> edge;  // per triangle: edges ab, bc, ca
+  std::vector<Eigen::Vector3d> vertex;
+
+  explicit PseudoNormals(const TriangleMesh& m) {
+    face.reserve(m.triangles.size());
+    vertex.assign(m.vertices.size(), Eigen::Vector3d::Zero());
+    std::map<std::pair<int, int>, Eigen::Vector3d> edge_sum;
+    for (const auto& t : m.triangles) {
+      const Eigen::Vector3d& a = m.vertices[static_cast<std::size_t>(t[0])];
+      const Eigen::Vector3d& b = m.vertices[static_cast<std::size_t>(t[1])];
+      const Eigen::Vector3d& c = m.vertices[static_cast<std::size_t>(t[2])];
+      const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+      face.push_back(n);
+      const std::array<Eigen::Vector3d, 3> corner{a, b, c};
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d u = (corner[(k + 1) % 3] - corner[k]).normalized();
+        const Eigen::Vector3d w = (corner[(k + 2) % 3] - corner[k]).normalized();
+        vertex[static_cast<std::size_t>(t[k])] += std::acos(std::clamp(u.dot(w), -1.0, 1.0)) * n;
+        const int i = t[k], j = t[(k + 1) % 3];
+        // try_emplace with zero: Eigen vectors are not initialised by default.
+        edge_sum.try_emplace({std::min(i, j), std::max(i, j)}, Eigen::Vector3d::Zero()).first->second += n;
+      }
+    }
+    edge.reserve(m.triangles.size());
+    for (const auto& t : m.triangles) {
+      std::array<Eigen::Vector3d, 3> e;
+      for (int k = 0; k < 3; ++k) {
+        const int i = t[k], j = t[(k + 1) % 3];
+        e[static_cast<std::size_t>(k)] = edge_sum[{std::min(i, j), std::max(i, j)}];
+      }
+      edge.push_back(e);
+    }
+  }
+
+  const Eigen::Vector3d& at(std::size_t triangle, int feature, const Eigen::Vector3i& t) const {
+    if (feature == 0) return face[triangle];
+    if (feature <= 3) return edge[triangle][static_cast<std::size_t>(feature - 1)];
+    return vertex[static_cast<std::size_t>(t[feature - 4])];
+  }
 };
+
+}  // namespace
+
+struct CollisionWorld::Impl {
+  struct Entry {
+    std::unique_ptr<fcl::CollisionObjectd> object;
+    const TriangleMesh* mesh{nullptr};            // mesh obstacles
+    std::unique_ptr<PseudoNormals> normals;      // closed meshes
+    bool octree{false};
+    std::shared_ptr<const octomap::OcTree> tree;  // octomap obstacles
+  };
+  std::vector<Entry> entries;
+  std::shared_ptr<fcl::Sphered> probe;  // radius 0: FCL's sphere routines are exact for a point
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+
+  DistanceResult signedDistance(std::size_t i, const Eigen::Vector3d& p, fcl::CollisionObjectd& probe_object) const;
+};
+
+namespace {
+
+std::shared_ptr<fcl::CollisionGeometryd> meshGeometry(const TriangleMesh& m) {
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(m.triangles.size());
+  for (const auto& t : m.triangles) {
+    triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2]));
+  }
+  model->beginModel(static_cast<int>(m.triangles.size()), static_cast<int>(m.vertices.size()));
+  model->addSubModel(m.vertices, triangles);
+  model->endModel();
+  model->computeLocalAABB();
+  return model;
+}
+
+}  // namespace
 
 CollisionWorld::CollisionWorld(const Scene& scene) : scene_(scene), impl_(std::make_unique<Impl>()) {
   impl_->probe = std::make_shared<fcl::Sphered>(0.0);
+  std::vector<fcl::CollisionObjectd*> objects;
   for (const auto& o : scene_.obstacles) {
+    Impl::Entry entry;
     fcl::Transform3d tf = fcl::Transform3d::Identity();
     std::shared_ptr<fcl::CollisionGeometryd> geom;
     if (const auto* b = std::get_if<Box>(&o)) {
       const Eigen::Vector3d size = b->max - b->min;
       geom = std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z());
       tf.translation() = 0.5 * (b->min + b->max);
+    } else if (const auto* s = std::get_if<Sphere>(&o)) {
+      geom = std::make_shared<fcl::Sphered>(s->radius);
+      tf.translation() = s->center;
+    } else if (const auto* m = std::get_if<Mesh>(&o)) {
+      geom = meshGeometry(*m->geometry);  // vertices are in the world frame already
+      entry.mesh = m->geometry.get();
+      if (m->geometry->closed) entry.normals = std::make_unique<PseudoNormals>(*m->geometry);
     } else {
-      const auto& s = std::get<Sphere>(o);
-      geom = std::make_shared<fcl::Sphered>(s.radius);
-      tf.translation() = s.center;
+      const auto& map = std::get<Octomap>(o);
+      entry.tree = std::static_pointer_cast<const octomap::OcTree>(map.map->tree);
+      geom = std::make_shared<fcl::OcTreed>(entry.tree);
+      tf.translation() = map.position;
+      entry.octree = true;
     }
-    impl_->obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(geom, tf));
+    entry.object = std::make_unique<fcl::CollisionObjectd>(geom, tf);
+    entry.object->computeAABB();
+    entry.object->setUserData(reinterpret_cast<void*>(impl_->entries.size()));
+    objects.push_back(entry.object.get());
+    impl_->entries.push_back(std::move(entry));
   }
+  impl_->manager.registerObjects(objects);
+  impl_->manager.setup();
 }
 
 CollisionWorld::~CollisionWorld() = default;
 
+// Signed distance of p to obstacle i alone.
+DistanceResult CollisionWorld::Impl::signedDistance(std::size_t i, const Eigen::Vector3d& p,
+                                                    fcl::CollisionObjectd& probe_object) const {
+  const Entry& e = entries[i];
+  DistanceResult r;
+  r.obstacle = static_cast<int>(i);
+  fcl::DistanceRequestd distance_request;
+  distance_request.enable_nearest_points = true;
+  distance_request.gjk_solver_type = fcl::GST_LIBCCD;
+  fcl::DistanceResultd result;
+  fcl::distance(&probe_object, e.object.get(), distance_request, result);
+  if (e.mesh != nullptr) {
+    // FCL's distance to a mesh is unsigned: the nearest triangle (result.b2) gives the surface
+    // point, and the pseudo-normal of its nearest feature tells inside from outside.
+    // The triangle's index is FCL's primitive id of the mesh (b2, or b1 where FCL swapped the pair).
+    const std::size_t t = static_cast<std::size_t>(result.b2 >= 0 ? result.b2 : result.b1);
+    const Eigen::Vector3i& tri = e.mesh->triangles.at(t);
+    int feature = 0;
+    r.nearest_point = closestOnTriangle(p, e.mesh->vertices[static_cast<std::size_t>(tri[0])],
+                                        e.mesh->vertices[static_cast<std::size_t>(tri[1])],
+                                        e.mesh->vertices[static_cast<std::size_t>(tri[2])], feature);
+    r.distance = (p - r.nearest_point).norm();
+    if (e.normals && (p - r.nearest_point).dot(e.normals->at(t, feature, tri)) < 0) r.distance = -r.distance;
+    return r;
+  }
+  r.distance = result.min_distance;
+  r.nearest_point = result.nearest_points[1];
+  if (e.octree && r.distance > 0.0) {
+    // FCL's octree distance leaves the nearest points at zero: take them from the occupied
+    // cells within the distance found (octomap's bounding-box iterator), nearest first.
+    const auto& tree = *e.tree;
+    const Eigen::Vector3d local = p - e.object->getTranslation();
+    const double reach = r.distance * (1 + 1e-9) + 1e-9;
+    const octomap::point3d lo(static_cast<float>(local.x() - reach), static_cast<float>(local.y() - reach),
+                              static_cast<float>(local.z() - reach));
+    const octomap::point3d hi(static_cast<float>(local.x() + reach), static_cast<float>(local.y() + reach),
+                              static_cast<float>(local.z() + reach));
+    double best = std::numeric_limits<double>::infinity();
+    for (auto it = tree.begin_leafs_bbx(lo, hi); it != tree.end_leafs_bbx(); ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      const octomap::point3d c = it.getCoordinate();
+      const Eigen::Vector3d centre(c.x(), c.y(), c.z());
+      const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * it.getSize());
+      const Eigen::Vector3d q = local.cwiseMax(centre - half).cwiseMin(centre + half);
+      const double d = (local - q).norm();
+      if (d < best) {
+        best = d;
+        r.nearest_point = q + e.object->getTranslation();
+      }
+    }
+    return r;
+  }
+  if (r.distance <= 0.0) {
+    // Penetrating: FCL's contact query, whose sphere-box and sphere-sphere routines give the
+    // exact depth and normal (for an octomap: those of the occupied cell that holds p). FCL
+    // 0.7's signed-distance query through libccd is not exact: for a point straight below a
+    // box it reports the distance to a corner.
+    fcl::CollisionRequestd contact_request(1, true);
+    contact_request.gjk_solver_type = fcl::GST_LIBCCD;
+    fcl::CollisionResultd contact;
+    fcl::collide(&probe_object, e.object.get(), contact_request, contact);
+    if (contact.numContacts() > 0) {
+      const auto& c = contact.getContact(0);
+      r.distance = -c.penetration_depth;
+      r.nearest_point = p - c.penetration_depth * c.normal;  // normal points from the surface point to p
+    } else {
+      r.distance = 0.0;
+      r.nearest_point = p;
+    }
+  }
+  return r;
+}
+
 DistanceResult CollisionWorld::pointDistance(const Eigen::Vector3d& p) const {
   DistanceResult best{std::numeric_limits<double>::infinity(), Eigen::Vector3d::Zero(), -1};
+  if (impl_->entries.empty()) return best;
   fcl::Transform3d tf = fcl::Transform3d::Identity();
   tf.translation() = p;
   // A local probe object keeps this const and safe to call from several threads at once.
   fcl::CollisionObjectd probe(impl_->probe, tf);
-  // Separated: FCL's plain distance query, which uses its exact sphere-box and sphere-sphere
-  // routines. Penetrating: FCL's contact query, whose sphere-box and sphere-sphere routines give
-  // the exact depth and normal. (FCL 0.7's signed-distance query through libccd is not exact:
-  // for a point straight below a box it reports the distance to a corner.)
-  fcl::DistanceRequestd distance_request;
-  distance_request.enable_nearest_points = true;
-  distance_request.gjk_solver_type = fcl::GST_LIBCCD;
-  fcl::CollisionRequestd contact_request(1, true);
-  contact_request.gjk_solver_type = fcl::GST_LIBCCD;
-  for (std::size_t i = 0; i < impl_->obstacles.size(); ++i) {
-    fcl::DistanceResultd result;
-    fcl::distance(&probe, impl_->obstacles[i].get(), distance_request, result);
-    double d = result.min_distance;
-    Eigen::Vector3d nearest = result.nearest_points[1];
-    if (d <= 0.0) {
-      fcl::CollisionResultd contact;
-      fcl::collide(&probe, impl_->obstacles[i].get(), contact_request, contact);
-      if (contact.numContacts() > 0) {
-        const auto& c = contact.getContact(0);
-        d = -c.penetration_depth;
-        nearest = p - c.penetration_depth * c.normal;  // normal points from the surface point to p
-      } else {
-        d = 0.0;
-        nearest = p;
+  probe.computeAABB();
+  struct Query {
+    const Impl* impl;
+    fcl::CollisionObjectd* probe;
+    Eigen::Vector3d p;
+    DistanceResult best;
+    // Obstacles already measured (the first few; a repeat beyond them only costs time).
+    std::array<std::size_t, 16> seen{};
+    std::size_t seen_count{0};
+    void consider(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b) {
+      const auto i = reinterpret_cast<std::size_t>((a == probe ? b : a)->getUserData());
+      if (std::find(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(seen_count), i) !=
+          seen.begin() + static_cast<std::ptrdiff_t>(seen_count)) {
+        return;
       }
+      if (seen_count < seen.size()) seen[seen_count++] = i;
+      const DistanceResult d = impl->signedDistance(i, p, *probe);
+      if (d.distance < best.distance) best = d;
     }
-    if (d < best.distance) {
-      best.distance = d;
-      best.nearest_point = nearest;
-      best.obstacle = static_cast<int>(i);
-    }
+  } q{impl_.get(), &probe, p, best};
+  // First every obstacle whose bounding box holds p (the only ones p can be inside; the most
+  // negative distance wins), then, if p is outside all of them, the nearest obstacle through
+  // the tree's distance search, which skips boxes farther than the best distance so far.
+  impl_->manager.collide(&probe, &q, [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
+    static_cast<Query*>(data)->consider(a, b);
+    return false;
+  });
+  if (!(q.best.distance <= 0.0)) {
+    impl_->manager.distance(&probe, &q, [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& dist) {
+      auto* query = static_cast<Query*>(data);
+      query->consider(a, b);
+      dist = query->best.distance;
+      return false;
+    });
   }
-  return best;
+  return q.best;
 }
 
 DistanceResult CollisionWorld::clearance(const Eigen::Vector3d& p) const {
-  // For convex obstacles the signed distance of a ball is the point's signed distance minus
-  // the radius, penetrating or not.
+  // The signed distance of a ball is the point's signed distance minus the radius outside any
+  // obstacle; inside one it is minus (depth + radius), as deep as the ball reaches.
   DistanceResult d = pointDistance(p);
   d.distance -= scene_.end_effector_radius;
   return d;

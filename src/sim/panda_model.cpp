@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -137,6 +138,56 @@ std::string pandaMjcf(const scene::Scene& scene, const PandaModelOptions& option
                   << (b.body == kHandBody ? " rgba=\"0.25 0.25 0.28 1\"" : " rgba=\"0.92 0.92 0.95 1\"") << "/>\n";
   }
 
+  // Obstacles: static geoms of the world body. Ghost obstacles keep their contacts in
+  // mjData.contact (so they are counted) but a gap larger than any penetration keeps them out
+  // of the constraint solver, so they exert no force.
+  const std::string ghost = options.solid_obstacles ? "" : " gap=\"10\"";
+  std::ostringstream mesh_assets;
+  std::ostringstream geoms_out;
+  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const std::string name = kObstacleGeomPrefix + std::to_string(i);
+    const std::string common = " contype=\"0\" conaffinity=\"1\" group=\"2\" rgba=\"0.95 0.55 0.15 0.45\"" + ghost;
+    const auto box = [&](const std::string& geom, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+      geoms_out << "<geom name=\"" << geom << "\" type=\"box\" pos=\"" << vec(0.5 * (lo + hi)) << "\" size=\""
+        << vec(0.5 * (hi - lo)) << "\"" << common << "/>\n";
+    };
+    const scene::Obstacle& o = scene.obstacles[i];
+    if (const auto* b = std::get_if<scene::Box>(&o)) {
+      box(name, b->min, b->max);
+    } else if (const auto* sp = std::get_if<scene::Sphere>(&o)) {
+      geoms_out << "<geom name=\"" << name << "\" type=\"sphere\" pos=\"" << vec(sp->center) << "\" size=\""
+        << num(sp->radius) << "\"" << common << "/>\n";
+    } else if (const auto* m = std::get_if<scene::Mesh>(&o)) {
+      // MuJoCo collides a mesh through its convex hull: each connected piece of the mesh is a
+      // geom of its own, so a table of boxes collides exactly and a concave piece as its hull.
+      // The vertices are in the world frame; a mesh geom without pos sits where they say.
+      const auto pieces = scene::connectedPieces(*m->geometry);
+      for (std::size_t k = 0; k < pieces.size(); ++k) {
+        const std::string piece = name + "_p" + std::to_string(k);
+        mesh_assets << "<mesh name=\"" << piece << "\" vertex=\"";
+        std::map<int, int> local;
+        for (int t : pieces[k]) {
+          for (int c = 0; c < 3; ++c) {
+            const int v = m->geometry->triangles[static_cast<std::size_t>(t)][c];
+            if (local.emplace(v, static_cast<int>(local.size())).second) {
+              mesh_assets << (local.size() > 1 ? " " : "") << vec(m->geometry->vertices[static_cast<std::size_t>(v)]);
+            }
+          }
+        }
+        mesh_assets << "\" face=\"";
+        for (std::size_t t = 0; t < pieces[k].size(); ++t) {
+          const Eigen::Vector3i& tri = m->geometry->triangles[static_cast<std::size_t>(pieces[k][t])];
+          mesh_assets << (t > 0 ? " " : "") << local[tri[0]] << " " << local[tri[1]] << " " << local[tri[2]];
+        }
+        mesh_assets << "\"/>\n";
+        geoms_out << "<geom name=\"" << piece << "\" type=\"mesh\" mesh=\"" << piece << "\"" << common << "/>\n";
+      }
+    } else {
+      const auto& cells = std::get<scene::Octomap>(o).map->cells;
+      for (std::size_t k = 0; k < cells.size(); ++k) box(name + "_c" + std::to_string(k), cells[k].min, cells[k].max);
+    }
+  }
+
   std::ostringstream x;
   x << "<mujoco model=\"panda_" << scene.name << "\">\n"
     << "<compiler angle=\"radian\"/>\n"
@@ -147,33 +198,14 @@ std::string pandaMjcf(const scene::Scene& scene, const PandaModelOptions& option
     << "\"/><quality shadowsize=\"1024\"/></visual>\n"
     << "<asset><texture type=\"skybox\" builtin=\"gradient\" rgb1=\"1 1 1\" rgb2=\"0.80 0.84 0.90\" width=\"64\""
        " height=\"64\"/><texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.84 0.86\" rgb2=\"0.72 0.74 0.77\""
-       " width=\"256\" height=\"256\"/><material name=\"grid\" texture=\"grid\" texrepeat=\"8 8\"/></asset>\n"
+       " width=\"256\" height=\"256\"/><material name=\"grid\" texture=\"grid\" texrepeat=\"8 8\"/>"
+    << mesh_assets.str() << "</asset>\n"
     << "<worldbody>\n"
     << "<light name=\"top\" pos=\"0.4 -0.6 2.0\" dir=\"-0.2 0.3 -1\" directional=\"true\" diffuse=\"0.7 0.7 0.7\"/>\n";
   if (options.floor)
     x << "<geom name=\"floor\" type=\"plane\" size=\"1.5 1.5 0.05\" material=\"grid\" contype=\"0\" conaffinity=\"1\""
          " group=\"0\"/>\n";
-
-  // Obstacles: static geoms of the world body. Ghost obstacles keep their contacts in
-  // mjData.contact (so they are counted) but a gap larger than any penetration keeps them out
-  // of the constraint solver, so they exert no force.
-  const std::string ghost = options.solid_obstacles ? "" : " gap=\"10\"";
-  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
-    const std::string name = kObstacleGeomPrefix + std::to_string(i);
-    const std::string common = " contype=\"0\" conaffinity=\"1\" group=\"2\" rgba=\"0.95 0.55 0.15 0.45\"" + ghost;
-    std::visit(
-        [&](const auto& o) {
-          using T = std::decay_t<decltype(o)>;
-          if constexpr (std::is_same_v<T, scene::Box>) {
-            x << "<geom name=\"" << name << "\" type=\"box\" pos=\"" << vec(0.5 * (o.min + o.max)) << "\" size=\""
-              << vec(0.5 * (o.max - o.min)) << "\"" << common << "/>\n";
-          } else {
-            x << "<geom name=\"" << name << "\" type=\"sphere\" pos=\"" << vec(o.center) << "\" size=\""
-              << num(o.radius) << "\"" << common << "/>\n";
-          }
-        },
-        scene.obstacles[i]);
-  }
+  x << geoms_out.str();
 
   // The arm: bodies nested in DH order. Craig's Rx(alpha) Tx(a) Rz(q) Tz(d) equals the fixed
   // transform Tx(a) Rx(alpha) Tz(d) followed by Rz(q), because Rz and Tz commute: so each body

@@ -81,9 +81,19 @@ Simulator::Simulator(const scene::Scene& scene, const PandaModelOptions& options
       is_obstacle_geom_[g] = 1;
     }
   }
-  if (obstacle_geoms_.size() != scene.obstacles.size())
-    throw SimulationError("scene '" + scene.name + "': model has " + std::to_string(obstacle_geoms_.size()) +
-                          " obstacle geoms for " + std::to_string(scene.obstacles.size()) + " obstacles");
+  // One geom per box or sphere, one or more per mesh (its pieces) or octomap (its cells):
+  // "obstacle_<i>" or "obstacle_<i>_<part>"; every obstacle needs at least one.
+  std::vector<char> covered(scene.obstacles.size(), 0);
+  for (int g : obstacle_geoms_) {
+    const std::string name = mj_id2name(m, mjOBJ_GEOM, g) + std::string(kObstacleGeomPrefix).size();
+    const std::size_t i = std::stoul(name);
+    if (i < covered.size()) covered[i] = 1;
+  }
+  for (std::size_t i = 0; i < covered.size(); ++i) {
+    if (!covered[i]) {
+      throw SimulationError("scene '" + scene.name + "': model has no geom for obstacles[" + std::to_string(i) + "]");
+    }
+  }
   setState(pandaHomeConfiguration());
 }
 

@@ -83,7 +83,7 @@ TEST(SceneErrors, MissingAndUnknownKeys) {
   EXPECT_NE(errorOf(variant("radius: 0.03", "radius: 0.03, size: 2")).find("obstacles[1].size: unknown key"),
             std::string::npos);
   EXPECT_NE(errorOf(variant(", max: [0.5, 0.1, 0.45]", "")).find("obstacles[0].max: missing"), std::string::npos);
-  EXPECT_NE(errorOf(variant("type: sphere", "type: cone")).find("obstacles[1].type: expected \"box\" or \"sphere\", got \"cone\""),
+  EXPECT_NE(errorOf(variant("type: sphere", "type: cone")).find("obstacles[1].type: expected \"box\", \"sphere\", \"mesh\" or \"octomap\", got \"cone\""),
             std::string::npos);
 }
 

@@ -1,9 +1,10 @@
-// Scene files: the workspace, the obstacles (boxes and spheres) and named start/goal queries,
-// read from YAML in the format documented in the README. Every error names the file, the
-// field and the offending value.
+// Scene files: the workspace, the obstacles (boxes, spheres, triangle meshes from STL/OBJ/PLY/DAE
+// files, octomaps from .bt/.ot files) and named start/goal queries, read from YAML in the format
+// documented in the README. Every error names the file, the field and the offending value.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -27,7 +28,53 @@ struct Sphere {
   double radius{0.0};  ///< metres, > 0 in a valid scene
 };
 
-using Obstacle = std::variant<Box, Sphere>;
+/// Triangles in the world frame (the obstacle's pose and scale applied).
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;  ///< vertex indices; outward-facing when `closed`
+  /// Every edge is shared by exactly two triangles: the mesh bounds a volume, whose inside the
+  /// collision world reports at negative distances. An open mesh is a surface without inside.
+  bool closed{false};
+  Eigen::Vector3d min{Eigen::Vector3d::Zero()};  ///< bounds
+  Eigen::Vector3d max{Eigen::Vector3d::Zero()};
+};
+
+/// A triangle mesh read from a file through assimp, placed by a pose and scaled (about its
+/// file's origin, before the pose).
+struct Mesh {
+  std::string file;  ///< as written in the scene file
+  std::string path;  ///< the file opened (relative names are taken from the scene file's folder)
+  Eigen::Vector3d position{Eigen::Vector3d::Zero()};
+  Eigen::Quaterniond orientation{Eigen::Quaterniond::Identity()};
+  Eigen::Vector3d scale{Eigen::Vector3d::Ones()};
+  std::shared_ptr<const TriangleMesh> geometry;
+};
+
+/// The occupied cells of an octomap in the world frame.
+struct OccupancyMap {
+  double resolution{0.0};  ///< smallest cell, metres
+  std::vector<Box> cells;  ///< occupied leaves (pruned leaves are larger than one cell)
+  std::shared_ptr<const void> tree;  ///< the octomap::OcTree it was read into (for the collision world)
+  Eigen::Vector3d min{Eigen::Vector3d::Zero()};  ///< bounds of the occupied cells
+  Eigen::Vector3d max{Eigen::Vector3d::Zero()};
+};
+
+/// An octomap read from a .bt (binary) or .ot (full) file, shifted by `position`.
+struct Octomap {
+  std::string file;
+  std::string path;
+  Eigen::Vector3d position{Eigen::Vector3d::Zero()};
+  std::shared_ptr<const OccupancyMap> map;
+};
+
+using Obstacle = std::variant<Box, Sphere, Mesh, Octomap>;
+
+/// The axis-aligned bounds of an obstacle.
+Box bounds(const Obstacle& obstacle);
+/// The triangles of a mesh grouped into connected pieces (triangles that share a vertex).
+std::vector<std::vector<int>> connectedPieces(const TriangleMesh& mesh);
+/// "box", "sphere", "mesh" or "octomap".
+const char* typeName(const Obstacle& obstacle);
 
 struct Query {
   std::string name;
@@ -63,8 +110,23 @@ public:
 /// Reads and validates a scene file. Queries whose start or goal lies outside the workspace or
 /// inside an obstacle are refused too.
 Scene loadScene(const std::string& path);
-/// Same from YAML text; `origin` names the source in error messages.
+/// Same from YAML text; `origin` names the source in error messages, and relative mesh and
+/// octomap file names are taken from its folder (the working directory for "<string>").
 Scene parseScene(const std::string& yaml_text, const std::string& origin = "<string>");
+
+/// Reads a mesh file (anything assimp reads: STL, OBJ, PLY, DAE, ...) into world-frame triangles:
+/// scaled, then turned and moved by the pose; identical vertices joined, faces turned outward
+/// when the mesh is closed. Throws SceneError "<path>: <assimp's message>".
+std::shared_ptr<const TriangleMesh> readMeshFile(const std::string& path, const Eigen::Vector3d& position,
+                                                 const Eigen::Quaterniond& orientation, const Eigen::Vector3d& scale);
+/// Same from bytes in memory; `hint` is the file extension that names the format ("stl", "obj").
+std::shared_ptr<const TriangleMesh> readMeshBytes(const std::string& bytes, const std::string& hint,
+                                                  const std::string& origin);
+/// Reads an octomap file (.bt or .ot), shifted by `position`. Throws SceneError.
+std::shared_ptr<const OccupancyMap> readOctomapFile(const std::string& path, const Eigen::Vector3d& position);
+/// Same from bytes; `binary` for the .bt format, else .ot.
+std::shared_ptr<const OccupancyMap> readOctomapBytes(const std::string& bytes, bool binary, const std::string& origin,
+                                                     const Eigen::Vector3d& position = Eigen::Vector3d::Zero());
 
 /// "0x" + 16 hex digits.
 std::string formatHash(std::uint64_t hash);

@@ -9,13 +9,16 @@
 
 namespace ompl_ddp::scene {
 
-/// {"type": "box", "min", "max"} or {"type": "sphere", "center", "radius"}.
+/// {"type": "box", "min", "max"}, {"type": "sphere", "center", "radius"}, {"type": "mesh",
+/// "file", "position", "orientation", "scale", "triangles", "closed", "bounds"} or {"type":
+/// "octomap", "file", "position", "resolution", "cells", "bounds"} (files by the path opened).
 nlohmann::json obstacleJson(const Obstacle& obstacle);
 
 /// Everything but the queries (which each report writes in its own form).
 nlohmann::json sceneJson(const Scene& scene);
 /// The scene of sceneJson (no queries). Throws nlohmann::json::exception for a missing field,
-/// std::runtime_error for an unknown obstacle type; the scene is not validated.
+/// std::runtime_error for an unknown obstacle type, SceneError for an unreadable mesh or octomap
+/// file (read again from its path); the scene is not validated.
 Scene sceneFromJson(const nlohmann::json& j);
 
 }  // namespace ompl_ddp::scene
