@@ -13,6 +13,7 @@
 #include <octomap/OcTree.h>
 
 #include "ompl_ddp/scene/scene.h"
+#include "ompl_ddp/scene/world.h"
 
 namespace ompl_ddp::scene {
 
@@ -35,25 +36,14 @@ std::string extensionOf(const std::string& path) {
   return ext;
 }
 
-// Every undirected edge in exactly two triangles, once in each direction: a closed surface
-// whose faces agree on a side.
-bool closedAndConsistent(const std::vector<Eigen::Vector3i>& triangles) {
-  std::map<std::pair<int, int>, int> directed;
-  for (const auto& t : triangles) {
-    for (int k = 0; k < 3; ++k) {
-      if (++directed[{t[k], t[(k + 1) % 3]}] > 1) return false;
-    }
-  }
-  for (const auto& [edge, count] : directed) {
-    if (directed.count({edge.second, edge.first}) == 0) return false;
-  }
-  return !triangles.empty();
-}
-
-// Six times the signed volume: positive when the faces of a closed mesh point outward.
-double signedVolume6(const TriangleMesh& m) {
+// Six times the signed volume of some triangles: positive when a closed piece faces outward.
+double signedVolume6(const TriangleMesh& m, const std::vector<int>& piece) {
   double v = 0;
-  for (const auto& t : m.triangles) v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]]));
+  for (const int i : piece) {
+    const Eigen::Vector3i& t = m.triangles[static_cast<std::size_t>(i)];
+    v += m.vertices[static_cast<std::size_t>(t[0])].dot(
+        m.vertices[static_cast<std::size_t>(t[1])].cross(m.vertices[static_cast<std::size_t>(t[2])]));
+  }
   return v;
 }
 
@@ -61,15 +51,36 @@ std::shared_ptr<const TriangleMesh> fromAssimp(const aiScene* scene, const std::
                                                const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
                                                const Eigen::Vector3d& scale) {
   auto mesh = std::make_shared<TriangleMesh>();
-  // Vertices are welded by their exact coordinates: formats such as STL store every triangle's
-  // corners separately, and the inside of a mesh is only defined once neighbours share them.
-  std::map<std::array<float, 3>, int> index;
+  // Vertices are welded by their exact coordinates within each of the file's meshes (OBJ
+  // objects and groups, DAE geometries; an STL file is one): formats such as STL store every
+  // triangle's corners separately, and the inside of a mesh is only defined once neighbours
+  // share them. Parts the file keeps apart stay apart where their corners touch.
   const Eigen::Matrix3d rotation = orientation.normalized().toRotationMatrix();
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+  // The file's node tree places its meshes (each node's transform relative to its parent).
+  struct Placed {
+    unsigned mesh;
+    aiMatrix4x4 transform;
+  };
+  std::vector<Placed> placed;
+  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack;
+  if (scene->mRootNode != nullptr) stack.emplace_back(scene->mRootNode, scene->mRootNode->mTransformation);
+  while (!stack.empty()) {
+    const auto [node, transform] = stack.back();
+    stack.pop_back();
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      if (node->mMeshes[k] < scene->mNumMeshes) placed.push_back({node->mMeshes[k], transform});
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c) {
+      stack.emplace_back(node->mChildren[c], transform * node->mChildren[c]->mTransformation);
+    }
+  }
+  for (const Placed& pm : placed) {
+    const unsigned m = pm.mesh;
     const aiMesh* am = scene->mMeshes[m];
+    std::map<std::array<float, 3>, int> index;
     std::vector<int> local(am->mNumVertices);
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
-      const aiVector3D& a = am->mVertices[v];
+      const aiVector3D a = pm.transform * am->mVertices[v];
       if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.z)) {
         throw SceneError(origin + ": vertex " + std::to_string(v) + " of mesh " + std::to_string(m) + " is not finite");
       }
@@ -83,15 +94,25 @@ std::shared_ptr<const TriangleMesh> fromAssimp(const aiScene* scene, const std::
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines bound nothing
+      bool in_range = true;
+      for (unsigned k = 0; k < 3; ++k) in_range = in_range && face.mIndices[k] < am->mNumVertices;
+      if (!in_range) throw SceneError(origin + ": face " + std::to_string(f) + " of mesh " + std::to_string(m) + " names a missing vertex");
       const Eigen::Vector3i t(local[face.mIndices[0]], local[face.mIndices[1]], local[face.mIndices[2]]);
       if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // degenerate after welding
       mesh->triangles.push_back(t);
     }
   }
   if (mesh->triangles.empty()) throw SceneError(origin + ": the mesh has no triangles");
-  mesh->closed = closedAndConsistent(mesh->triangles);
-  if (mesh->closed && signedVolume6(*mesh) < 0) {
-    for (auto& t : mesh->triangles) std::swap(t[1], t[2]);
+  // Each closed piece is turned to face outward; the mesh is closed when every piece is.
+  mesh->closed = true;
+  for (const auto& piece : connectedPieces(*mesh)) {
+    std::vector<Eigen::Vector3i> triangles;
+    for (const int i : piece) triangles.push_back(mesh->triangles[static_cast<std::size_t>(i)]);
+    if (!closedSurface(triangles)) {
+      mesh->closed = false;
+    } else if (signedVolume6(*mesh, piece) < 0) {
+      for (const int i : piece) std::swap(mesh->triangles[static_cast<std::size_t>(i)][1], mesh->triangles[static_cast<std::size_t>(i)][2]);
+    }
   }
   mesh->min = mesh->max = mesh->vertices[static_cast<std::size_t>(mesh->triangles[0][0])];
   for (const auto& t : mesh->triangles) {
@@ -103,7 +124,9 @@ std::shared_ptr<const TriangleMesh> fromAssimp(const aiScene* scene, const std::
   return mesh;
 }
 
-constexpr unsigned kAssimpSteps = aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_SortByPType;
+// No aiProcess_PreTransformVertices: it merges the meshes that share a material, and the
+// file's parts must stay apart (see fromAssimp). The node transforms are applied there.
+constexpr unsigned kAssimpSteps = aiProcess_Triangulate | aiProcess_SortByPType;
 
 }  // namespace
 
@@ -167,6 +190,35 @@ std::shared_ptr<const OccupancyMap> readOctomapFile(const std::string& path, con
   const std::string ext = extensionOf(path);
   if (ext != "bt" && ext != "ot") throw SceneError(path + ": an octomap file ends in .bt (binary) or .ot, got \"." + ext + "\"");
   return readOctomapBytes(readBytes(path, "octomap"), ext == "bt", path, position);
+}
+
+std::size_t writeSceneOctomap(const Scene& scene, double resolution, const std::string& path) {
+  if (!(resolution > 0) || !std::isfinite(resolution)) throw SceneError(path + ": resolution must be > 0");
+  // Cells on the octree's own grid (multiples of the resolution) that cover the workspace.
+  const Eigen::Vector3i first = (scene.workspace_min / resolution).array().unaryExpr([](double v) { return std::floor(v + 1e-9); }).cast<int>();
+  const Eigen::Vector3i last = (scene.workspace_max / resolution).array().unaryExpr([](double v) { return std::ceil(v - 1e-9); }).cast<int>();
+  const Eigen::Vector3i cells = last - first;
+  if (static_cast<double>(cells.x()) * cells.y() * cells.z() > 1e8) {
+    throw SceneError(path + ": more than 1e8 cells at resolution " + std::to_string(resolution) + " m");
+  }
+  const CollisionWorld world(scene);
+  octomap::OcTree tree(resolution);
+  std::size_t occupied = 0;
+  for (int i = 0; i < cells.x(); ++i) {
+    for (int j = 0; j < cells.y(); ++j) {
+      for (int k = 0; k < cells.z(); ++k) {
+        const Eigen::Vector3d c = (first.cast<double>() + Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5)) * resolution;
+        if (world.pointDistance(c).distance < 0.5 * resolution - 1e-5) {  // 10 um: float vertices
+          tree.updateNode(octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())), true);
+          ++occupied;
+        }
+      }
+    }
+  }
+  if (occupied == 0) throw SceneError(path + ": no obstacle fills a cell at resolution " + std::to_string(resolution) + " m");
+  tree.prune();
+  if (!tree.writeBinary(path)) throw SceneError(path + ": cannot write octomap file");
+  return occupied;
 }
 
 }  // namespace ompl_ddp::scene

@@ -317,6 +317,19 @@ std::vector<std::vector<int>> connectedPieces(const TriangleMesh& mesh) {
   return pieces;
 }
 
+bool closedSurface(const std::vector<Eigen::Vector3i>& triangles) {
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& t : triangles) {
+    for (int k = 0; k < 3; ++k) {
+      if (++directed[{t[k], t[(k + 1) % 3]}] > 1) return false;
+    }
+  }
+  for (const auto& entry : directed) {
+    if (directed.count({entry.first.second, entry.first.first}) == 0) return false;
+  }
+  return !triangles.empty();
+}
+
 const char* typeName(const Obstacle& obstacle) {
   constexpr const char* names[] = {"box", "sphere", "mesh", "octomap"};
   return names[obstacle.index()];

@@ -87,9 +87,13 @@ struct PseudoNormals {
 }  // namespace
 
 struct CollisionWorld::Impl {
+  // One per box, sphere and octomap, one per connected piece of a mesh: each closed piece has
+  // its own inside, so a point inside one piece is inside even where another piece's surface,
+  // seen from outside, is nearer.
   struct Entry {
+    int obstacle{0};  // index in Scene::obstacles
     std::unique_ptr<fcl::CollisionObjectd> object;
-    const TriangleMesh* mesh{nullptr};            // mesh obstacles
+    std::shared_ptr<const TriangleMesh> mesh;    // the piece, for mesh obstacles
     std::unique_ptr<PseudoNormals> normals;      // closed meshes
     bool octree{false};
     std::shared_ptr<const octomap::OcTree> tree;  // octomap obstacles
@@ -122,33 +126,55 @@ std::shared_ptr<fcl::CollisionGeometryd> meshGeometry(const TriangleMesh& m) {
 CollisionWorld::CollisionWorld(const Scene& scene) : scene_(scene), impl_(std::make_unique<Impl>()) {
   impl_->probe = std::make_shared<fcl::Sphered>(0.0);
   std::vector<fcl::CollisionObjectd*> objects;
-  for (const auto& o : scene_.obstacles) {
-    Impl::Entry entry;
-    fcl::Transform3d tf = fcl::Transform3d::Identity();
-    std::shared_ptr<fcl::CollisionGeometryd> geom;
-    if (const auto* b = std::get_if<Box>(&o)) {
-      const Eigen::Vector3d size = b->max - b->min;
-      geom = std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z());
-      tf.translation() = 0.5 * (b->min + b->max);
-    } else if (const auto* s = std::get_if<Sphere>(&o)) {
-      geom = std::make_shared<fcl::Sphered>(s->radius);
-      tf.translation() = s->center;
-    } else if (const auto* m = std::get_if<Mesh>(&o)) {
-      geom = meshGeometry(*m->geometry);  // vertices are in the world frame already
-      entry.mesh = m->geometry.get();
-      if (m->geometry->closed) entry.normals = std::make_unique<PseudoNormals>(*m->geometry);
-    } else {
-      const auto& map = std::get<Octomap>(o);
-      entry.tree = std::static_pointer_cast<const octomap::OcTree>(map.map->tree);
-      geom = std::make_shared<fcl::OcTreed>(entry.tree);
-      tf.translation() = map.position;
-      entry.octree = true;
-    }
+  const auto add = [&](Impl::Entry entry, std::shared_ptr<fcl::CollisionGeometryd> geom, const fcl::Transform3d& tf) {
     entry.object = std::make_unique<fcl::CollisionObjectd>(geom, tf);
     entry.object->computeAABB();
     entry.object->setUserData(reinterpret_cast<void*>(impl_->entries.size()));
     objects.push_back(entry.object.get());
     impl_->entries.push_back(std::move(entry));
+  };
+  for (std::size_t i = 0; i < scene_.obstacles.size(); ++i) {
+    const Obstacle& o = scene_.obstacles[i];
+    Impl::Entry entry;
+    entry.obstacle = static_cast<int>(i);
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    if (const auto* b = std::get_if<Box>(&o)) {
+      const Eigen::Vector3d size = b->max - b->min;
+      tf.translation() = 0.5 * (b->min + b->max);
+      add(std::move(entry), std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z()), tf);
+    } else if (const auto* s = std::get_if<Sphere>(&o)) {
+      tf.translation() = s->center;
+      add(std::move(entry), std::make_shared<fcl::Sphered>(s->radius), tf);
+    } else if (const auto* m = std::get_if<Mesh>(&o)) {
+      // Vertices are in the world frame already.
+      for (const auto& piece : connectedPieces(*m->geometry)) {
+        auto part = std::make_shared<TriangleMesh>();
+        std::map<int, int> local;
+        for (const int t : piece) {
+          Eigen::Vector3i tri;
+          for (int k = 0; k < 3; ++k) {
+            const int v = m->geometry->triangles[static_cast<std::size_t>(t)][k];
+            const auto [it, added] = local.emplace(v, static_cast<int>(part->vertices.size()));
+            if (added) part->vertices.push_back(m->geometry->vertices[static_cast<std::size_t>(v)]);
+            tri[k] = it->second;
+          }
+          part->triangles.push_back(tri);
+        }
+        part->closed = closedSurface(part->triangles);
+        Impl::Entry e;
+        e.obstacle = static_cast<int>(i);
+        e.mesh = part;
+        if (part->closed) e.normals = std::make_unique<PseudoNormals>(*part);
+        add(std::move(e), meshGeometry(*part), tf);
+      }
+    } else {
+      const auto& map = std::get<Octomap>(o);
+      entry.tree = std::static_pointer_cast<const octomap::OcTree>(map.map->tree);
+      entry.octree = true;
+      tf.translation() = map.position;
+      auto geom = std::make_shared<fcl::OcTreed>(entry.tree);
+      add(std::move(entry), geom, tf);
+    }
   }
   impl_->manager.registerObjects(objects);
   impl_->manager.setup();
@@ -161,7 +187,7 @@ DistanceResult CollisionWorld::Impl::signedDistance(std::size_t i, const Eigen::
                                                     fcl::CollisionObjectd& probe_object) const {
   const Entry& e = entries[i];
   DistanceResult r;
-  r.obstacle = static_cast<int>(i);
+  r.obstacle = e.obstacle;
   fcl::DistanceRequestd distance_request;
   distance_request.enable_nearest_points = true;
   distance_request.gjk_solver_type = fcl::GST_LIBCCD;
@@ -243,7 +269,7 @@ DistanceResult CollisionWorld::pointDistance(const Eigen::Vector3d& p) const {
     Eigen::Vector3d p;
     DistanceResult best;
     // Obstacles already measured (the first few; a repeat beyond them only costs time).
-    std::array<std::size_t, 16> seen{};
+    std::array<std::size_t, 16> seen{};  // entries, not obstacles
     std::size_t seen_count{0};
     void consider(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b) {
       const auto i = reinterpret_cast<std::size_t>((a == probe ? b : a)->getUserData());

@@ -18,6 +18,8 @@ struct UsageError : std::runtime_error {
 };
 
 void addGenerateCommand(CLI::App& app);
+/// `ddp octomap`: a scene's obstacles as an octomap file.
+void addOctomapCommand(CLI::App& app);
 #ifdef OMPL_DDP_HAVE_TORCH
 void addModelCommands(CLI::App& app, const std::string& command_line);  // train, info
 void addSamplingCommands(CLI::App& app);  // plan, eval

@@ -44,4 +44,23 @@ void addGenerateCommand(CLI::App& app) {
   });
 }
 
+void addOctomapCommand(CLI::App& app) {
+  struct Options {
+    std::string scene;
+    std::string out;
+    double resolution = 0.01;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("octomap", "Write a scene's obstacles as an octomap (.bt), e.g. to test a map-based scene");
+  cmd->add_option("--scene", opt->scene, "Scene file (YAML)")->required();
+  cmd->add_option("--resolution", opt->resolution, "Cell size (m)")->capture_default_str()->check(CLI::Range(1e-4, 1.0));
+  cmd->add_option("--out", opt->out, "Output file (.bt)")->required();
+  cmd->callback([opt]() {
+    const scene::Scene scene = scene::loadScene(opt->scene);
+    const std::size_t cells = scene::writeSceneOctomap(scene, opt->resolution, opt->out);
+    std::printf("octomap %s: %zu occupied cells of %g m from scene '%s'\n", opt->out.c_str(), cells, opt->resolution,
+                scene.name.c_str());
+  });
+}
+
 }  // namespace ompl_ddp::cli

@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   CLI::App app{"ompl_ddp: a Denoising Diffusion Planner for OMPL"};
   app.require_subcommand(1);
   ompl_ddp::cli::addGenerateCommand(app);
+  ompl_ddp::cli::addOctomapCommand(app);
 #ifdef OMPL_DDP_HAVE_TORCH
   std::string command_line = "ddp";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];

@@ -267,3 +267,35 @@ TEST(World, BroadphaseAgreesWithEveryObstacleOneByOne) {
   }
   EXPECT_GT(inside, 100);
 }
+
+// The shipped table: five closed boxes whose corners touch. A point inside one part is inside,
+// even where another part's surface, seen from outside, is nearer (the top just above a leg).
+// Its octomap (ddp octomap) holds exactly the cells of the five boxes and answers like the mesh
+// outside them.
+TEST(MeshObstacle, ThePartsOfTheShippedTableEachHaveTheirInside) {
+  const Scene table = loadScene(ompl_ddp::testing::sourcePath("config/scenes/table.yaml"));
+  const auto& mesh = *std::get<Mesh>(table.obstacles[0]).geometry;
+  EXPECT_TRUE(mesh.closed);
+  EXPECT_EQ(connectedPieces(mesh).size(), 5u);
+  const CollisionWorld w(table);
+  EXPECT_NEAR(w.pointDistance({0.315, -0.095, 0.435}).distance, -0.005, 1e-6);  // top, above a leg
+  EXPECT_NEAR(w.pointDistance({0.31, -0.09, 0.428}).distance, -0.002, 1e-6);    // leg, under the top
+  EXPECT_NEAR(w.pointDistance({0.4, 0.0, 0.40}).distance, 0.03, 1e-6);          // under the top, between the legs
+  TempDir dir("table_octomap");
+  EXPECT_EQ(writeSceneOctomap(table, 0.01, dir.file("table.bt")), 1008u);  // top 20 x 20 x 2, legs 4 x 2 x 2 x 13
+  Scene map_scene = table;
+  map_scene.obstacles = {Octomap{"table.bt", dir.file("table.bt"), Eigen::Vector3d::Zero(),
+                                 readOctomapFile(dir.file("table.bt"), Eigen::Vector3d::Zero())}};
+  const CollisionWorld m(map_scene);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> x(0.3, 0.5), y(-0.25, 0.25), z(0.3, 0.6);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d p(x(rng), y(rng), z(rng));
+    const double d = w.pointDistance(p).distance;
+    if (d > 1e-3) {
+      ASSERT_NEAR(m.pointDistance(p).distance, d, 1e-5) << p.transpose();
+    } else if (d < -1e-3) {
+      ASSERT_LT(m.pointDistance(p).distance, 0) << p.transpose();
+    }
+  }
+}

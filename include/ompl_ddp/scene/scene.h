@@ -31,9 +31,10 @@ struct Sphere {
 /// Triangles in the world frame (the obstacle's pose and scale applied).
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3i> triangles;  ///< vertex indices; outward-facing when `closed`
-  /// Every edge is shared by exactly two triangles: the mesh bounds a volume, whose inside the
-  /// collision world reports at negative distances. An open mesh is a surface without inside.
+  std::vector<Eigen::Vector3i> triangles;  ///< vertex indices; each closed piece faces outward
+  /// Every connected piece is a closed surface (closedSurface): the mesh bounds volumes, whose
+  /// inside the collision world reports at negative distances. An open piece is a surface
+  /// without inside.
   bool closed{false};
   Eigen::Vector3d min{Eigen::Vector3d::Zero()};  ///< bounds
   Eigen::Vector3d max{Eigen::Vector3d::Zero()};
@@ -73,6 +74,9 @@ using Obstacle = std::variant<Box, Sphere, Mesh, Octomap>;
 Box bounds(const Obstacle& obstacle);
 /// The triangles of a mesh grouped into connected pieces (triangles that share a vertex).
 std::vector<std::vector<int>> connectedPieces(const TriangleMesh& mesh);
+/// Every edge in exactly two of the triangles, once in each direction: a closed surface whose
+/// faces agree on a side.
+bool closedSurface(const std::vector<Eigen::Vector3i>& triangles);
 /// "box", "sphere", "mesh" or "octomap".
 const char* typeName(const Obstacle& obstacle);
 
@@ -124,6 +128,11 @@ std::shared_ptr<const TriangleMesh> readMeshBytes(const std::string& bytes, cons
                                                   const std::string& origin);
 /// Reads an octomap file (.bt or .ot), shifted by `position`. Throws SceneError.
 std::shared_ptr<const OccupancyMap> readOctomapFile(const std::string& path, const Eigen::Vector3d& position);
+/// Writes the obstacles of a scene as an octomap (.bt) of cells of `resolution` metres over the
+/// workspace: a cell is occupied when the obstacles come closer to its centre than half a cell
+/// (exact for boxes on the cell grid, a little fuller elsewhere, so thin parts never vanish).
+/// Returns the number of occupied cells. Throws SceneError when it cannot write the file.
+std::size_t writeSceneOctomap(const Scene& scene, double resolution, const std::string& path);
 /// Same from bytes; `binary` for the .bt format, else .ot.
 std::shared_ptr<const OccupancyMap> readOctomapBytes(const std::string& bytes, bool binary, const std::string& origin,
                                                      const Eigen::Vector3d& position = Eigen::Vector3d::Zero());
