@@ -57,7 +57,7 @@ Dataset generateDataset(const scene::Scene& scene, const GenerateOptions& option
       const geometry::Vector7 v = geometry::toVector(p);
       float* out = ds.poses.data() + (n * states + t) * kStateDim;
       for (int i = 0; i < kStateDim; ++i) out[i] = static_cast<float>(v[i]);
-      const double d = world.clearance(p.position).distance;
+      const double d = world.signedClearance(p.position);
       dense[static_cast<std::size_t>(t)] = scene::denseReward(d);
       sparse[static_cast<std::size_t>(t)] = scene::sparseReward(d);
       ds.dense_reward[static_cast<std::size_t>(n * states + t)] = static_cast<float>(dense[static_cast<std::size_t>(t)]);

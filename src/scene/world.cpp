@@ -97,12 +97,16 @@ struct CollisionWorld::Impl {
     std::unique_ptr<PseudoNormals> normals;      // closed meshes
     bool octree{false};
     std::shared_ptr<const octomap::OcTree> tree;  // octomap obstacles
+    const Box* box{nullptr};                      // boxes and spheres: closed forms, no solver
+    const Sphere* sphere{nullptr};
   };
   std::vector<Entry> entries;
   std::shared_ptr<fcl::Sphered> probe;  // radius 0: FCL's sphere routines are exact for a point
-  fcl::DynamicAABBTreeCollisionManagerd manager;
+  fcl::DynamicAABBTreeCollisionManager_Arrayd manager;
 
-  DistanceResult signedDistance(std::size_t i, const Eigen::Vector3d& p, fcl::CollisionObjectd& probe_object) const;
+  DistanceResult signedDistance(std::size_t i, const Eigen::Vector3d& p, fcl::CollisionObjectd& probe_object,
+                                bool nearest) const;
+  DistanceResult query(const Eigen::Vector3d& p, bool nearest) const;
 };
 
 namespace {
@@ -141,9 +145,11 @@ CollisionWorld::CollisionWorld(const Scene& scene) : scene_(scene), impl_(std::m
     if (const auto* b = std::get_if<Box>(&o)) {
       const Eigen::Vector3d size = b->max - b->min;
       tf.translation() = 0.5 * (b->min + b->max);
+      entry.box = b;
       add(std::move(entry), std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z()), tf);
     } else if (const auto* s = std::get_if<Sphere>(&o)) {
       tf.translation() = s->center;
+      entry.sphere = s;
       add(std::move(entry), std::make_shared<fcl::Sphered>(s->radius), tf);
     } else if (const auto* m = std::get_if<Mesh>(&o)) {
       // Vertices are in the world frame already.
@@ -184,10 +190,40 @@ CollisionWorld::~CollisionWorld() = default;
 
 // Signed distance of p to obstacle i alone.
 DistanceResult CollisionWorld::Impl::signedDistance(std::size_t i, const Eigen::Vector3d& p,
-                                                    fcl::CollisionObjectd& probe_object) const {
+                                                    fcl::CollisionObjectd& probe_object, bool nearest) const {
   const Entry& e = entries[i];
   DistanceResult r;
   r.obstacle = e.obstacle;
+  // Boxes and spheres in closed form: what FCL's exact sphere-box and sphere-sphere routines
+  // return (checked against them in the tests), without the solver's set-up per call.
+  if (e.box != nullptr) {
+    const Eigen::Vector3d q = p.cwiseMax(e.box->min).cwiseMin(e.box->max);
+    if (q != p) {
+      r.nearest_point = q;
+      r.distance = (p - q).norm();
+      return r;
+    }
+    // Inside or on the surface: out through the nearest face.
+    const Eigen::Vector3d below = p - e.box->min, above = e.box->max - p;
+    int axis = 0;
+    bool up = false;
+    double depth = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      if (below[k] < depth) depth = below[k], axis = k, up = false;
+      if (above[k] < depth) depth = above[k], axis = k, up = true;
+    }
+    r.nearest_point = p;
+    r.nearest_point[axis] = up ? e.box->max[axis] : e.box->min[axis];
+    r.distance = -depth;
+    return r;
+  }
+  if (e.sphere != nullptr) {
+    const Eigen::Vector3d v = p - e.sphere->center;
+    const double n = v.norm();
+    r.distance = n - e.sphere->radius;
+    r.nearest_point = e.sphere->center + e.sphere->radius * (n > 1e-12 ? Eigen::Vector3d(v / n) : Eigen::Vector3d::UnitZ());
+    return r;
+  }
   fcl::DistanceRequestd distance_request;
   distance_request.enable_nearest_points = true;
   distance_request.gjk_solver_type = fcl::GST_LIBCCD;
@@ -210,6 +246,7 @@ DistanceResult CollisionWorld::Impl::signedDistance(std::size_t i, const Eigen::
   r.distance = result.min_distance;
   r.nearest_point = result.nearest_points[1];
   if (e.octree && r.distance > 0.0) {
+    if (!nearest) return r;
     // FCL's octree distance leaves the nearest points at zero: take them from the occupied
     // cells within the distance found (octomap's bounding-box iterator), nearest first.
     const auto& tree = *e.tree;
@@ -255,22 +292,24 @@ DistanceResult CollisionWorld::Impl::signedDistance(std::size_t i, const Eigen::
   return r;
 }
 
-DistanceResult CollisionWorld::pointDistance(const Eigen::Vector3d& p) const {
+DistanceResult CollisionWorld::Impl::query(const Eigen::Vector3d& p, bool nearest) const {
   DistanceResult best{std::numeric_limits<double>::infinity(), Eigen::Vector3d::Zero(), -1};
-  if (impl_->entries.empty()) return best;
+  if (entries.empty()) return best;
   fcl::Transform3d tf = fcl::Transform3d::Identity();
   tf.translation() = p;
   // A local probe object keeps this const and safe to call from several threads at once.
-  fcl::CollisionObjectd probe(impl_->probe, tf);
+  fcl::CollisionObjectd probe(this->probe, tf);
   probe.computeAABB();
   struct Query {
     const Impl* impl;
+    bool nearest;
     fcl::CollisionObjectd* probe;
     Eigen::Vector3d p;
     DistanceResult best;
     // Obstacles already measured (the first few; a repeat beyond them only costs time).
     std::array<std::size_t, 16> seen{};  // entries, not obstacles
     std::size_t seen_count{0};
+    std::size_t best_entry{static_cast<std::size_t>(-1)};
     void consider(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b) {
       const auto i = reinterpret_cast<std::size_t>((a == probe ? b : a)->getUserData());
       if (std::find(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(seen_count), i) !=
@@ -278,26 +317,42 @@ DistanceResult CollisionWorld::pointDistance(const Eigen::Vector3d& p) const {
         return;
       }
       if (seen_count < seen.size()) seen[seen_count++] = i;
-      const DistanceResult d = impl->signedDistance(i, p, *probe);
-      if (d.distance < best.distance) best = d;
+      const DistanceResult d = impl->signedDistance(i, p, *probe, nearest);
+      if (d.distance < best.distance) best = d, best_entry = i;
     }
-  } q{impl_.get(), &probe, p, best};
-  // First every obstacle whose bounding box holds p (the only ones p can be inside; the most
-  // negative distance wins), then, if p is outside all of them, the nearest obstacle through
-  // the tree's distance search, which skips boxes farther than the best distance so far.
-  impl_->manager.collide(&probe, &q, [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
-    static_cast<Query*>(data)->consider(a, b);
+  } q{this, nearest, &probe, p, best};
+  // Warm start: the obstacle nearest to this thread's previous point in this world. Consecutive
+  // queries (states along a path) mostly share it, and its distance, an upper bound on the
+  // answer, lets the tree skip every box farther than that from its first leaf on.
+  thread_local std::pair<const Impl*, std::size_t> previous{nullptr, 0};
+  if (previous.first == this && previous.second < entries.size()) {
+    fcl::CollisionObjectd* object = entries[previous.second].object.get();
+    q.consider(object, &probe);
+  }
+  // The nearest obstacle through the tree's distance search, which skips boxes farther than the
+  // best distance so far; a box that holds p is at distance 0, so p inside an obstacle is found
+  // there. Then, if p is inside one, every other obstacle whose box holds p (the most negative
+  // distance wins, as for a walk over all of them).
+  manager.distance(&probe, &q, [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& dist) {
+    auto* query = static_cast<Query*>(data);
+    query->consider(a, b);
+    dist = query->best.distance;
     return false;
   });
-  if (!(q.best.distance <= 0.0)) {
-    impl_->manager.distance(&probe, &q, [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& dist) {
-      auto* query = static_cast<Query*>(data);
-      query->consider(a, b);
-      dist = query->best.distance;
+  if (q.best.distance <= 0.0) {
+    manager.collide(&probe, &q, [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
+      static_cast<Query*>(data)->consider(a, b);
       return false;
     });
   }
+  if (q.best_entry < entries.size()) previous = {this, q.best_entry};
   return q.best;
+}
+
+DistanceResult CollisionWorld::pointDistance(const Eigen::Vector3d& p) const { return impl_->query(p, true); }
+
+double CollisionWorld::signedClearance(const Eigen::Vector3d& p) const {
+  return impl_->query(p, false).distance - scene_.end_effector_radius;
 }
 
 DistanceResult CollisionWorld::clearance(const Eigen::Vector3d& p) const {
@@ -308,7 +363,7 @@ DistanceResult CollisionWorld::clearance(const Eigen::Vector3d& p) const {
   return d;
 }
 
-bool CollisionWorld::inCollision(const Eigen::Vector3d& p) const { return clearance(p).distance <= 0.0; }
+bool CollisionWorld::inCollision(const Eigen::Vector3d& p) const { return signedClearance(p) <= 0.0; }
 
 bool CollisionWorld::isValid(const Eigen::Vector3d& p) const { return inWorkspace(p) && !inCollision(p); }
 
@@ -320,8 +375,8 @@ bool CollisionWorld::segmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d
     Eigen::Vector3d a, b;
     double da, db;
   };
-  const double da = clearance(a).distance;
-  const double db = clearance(b).distance;
+  const double da = signedClearance(a);
+  const double db = signedClearance(b);
   if (da <= 0 || db <= 0) return false;
   std::vector<Piece> stack{{a, b, da, db}};
   while (!stack.empty()) {
@@ -330,7 +385,7 @@ bool CollisionWorld::segmentFree(const Eigen::Vector3d& a, const Eigen::Vector3d
     const double length = (piece.b - piece.a).norm();
     if (piece.da + piece.db > length) continue;
     const Eigen::Vector3d mid = 0.5 * (piece.a + piece.b);
-    const double dm = clearance(mid).distance;
+    const double dm = signedClearance(mid);
     if (dm <= tolerance) return false;
     stack.push_back({piece.a, mid, piece.da, dm});
     stack.push_back({mid, piece.b, dm, piece.db});

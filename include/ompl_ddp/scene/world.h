@@ -1,6 +1,12 @@
 // The FCL collision world of a scene: signed distance of a point or of the end-effector
 // sphere to the obstacles, with the nearest obstacle point (exact when penetrating, through
 // FCL's sphere-box and sphere-sphere routines), collision tests of states and of segments.
+// The obstacles sit in FCL's dynamic AABB tree, so a query visits the few near the point, not
+// all of them. Inside a closed mesh the distance is minus the distance to its surface (the
+// sign from angle-weighted pseudo-normals); an open mesh has no inside (distance >= 0); inside
+// an octomap it is minus the depth in the occupied cell that holds the point (at most half a
+// cell, with that cell's face as the nearest point). Negative wherever the point is inside, so
+// validity and rewards are exact, and the collision cost's gradient points out of the cell.
 #pragma once
 
 #include <limits>
@@ -33,6 +39,8 @@ public:
   DistanceResult pointDistance(const Eigen::Vector3d& p) const;
   /// Signed distance of the end-effector sphere (radius Scene::end_effector_radius) centred at p.
   DistanceResult clearance(const Eigen::Vector3d& p) const;
+  /// clearance(p).distance without the nearest point (which costs an octomap a second search).
+  double signedClearance(const Eigen::Vector3d& p) const;
   /// End-effector sphere touches or penetrates an obstacle (clearance <= 0).
   bool inCollision(const Eigen::Vector3d& p) const;
   bool inWorkspace(const Eigen::Vector3d& p) const { return scene_.inWorkspace(p); }
