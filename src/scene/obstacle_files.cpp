@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
 
@@ -27,6 +28,37 @@ std::string readBytes(const std::string& path, const char* what) {
   if (in.bad()) throw SceneError(path + ": cannot read " + what + " file");
   return bytes.str();
 }
+
+// liboctomap writes progress ("Reading binary octree type OcTree", " done.") to std::cout and
+// its complaints to std::cerr: while it reads or writes, both go here instead, so that a
+// program's output (e.g. `ddp plan --json`) stays clean; the complaints join the error message.
+class OctomapOutput {
+public:
+  OctomapOutput() : out_(std::cout.rdbuf(text_.rdbuf())), err_(std::cerr.rdbuf(text_.rdbuf())) {}
+  ~OctomapOutput() {
+    std::cout.rdbuf(out_);
+    std::cerr.rdbuf(err_);
+  }
+  OctomapOutput(const OctomapOutput&) = delete;
+  OctomapOutput& operator=(const OctomapOutput&) = delete;
+  /// What it said, on one line, without the progress messages.
+  std::string complaints() const {
+    std::string said, last;
+    std::istringstream lines(text_.str());
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find("Reading") != std::string::npos || line.find("done.") != std::string::npos || line.empty()) continue;
+      if (line == last) continue;
+      said += (said.empty() ? "" : "; ") + line;
+      last = line;
+    }
+    return said.empty() ? "" : " (octomap: " + said + ")";
+  }
+
+private:
+  std::ostringstream text_;
+  std::streambuf* out_;
+  std::streambuf* err_;
+};
 
 std::string extensionOf(const std::string& path) {
   const auto dot = path.find_last_of('.');
@@ -154,10 +186,12 @@ std::shared_ptr<const OccupancyMap> readOctomapBytes(const std::string& bytes, b
   std::shared_ptr<octomap::OcTree> tree;
   if (binary) {
     tree = std::make_shared<octomap::OcTree>(0.1);
-    if (!tree->readBinary(in)) throw SceneError(origin + ": not an octomap binary file (.bt)");
+    OctomapOutput said;
+    if (!tree->readBinary(in)) throw SceneError(origin + ": not an octomap binary file (.bt)" + said.complaints());
   } else {
+    OctomapOutput said;
     std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(in));
-    if (!any) throw SceneError(origin + ": not an octomap file (.ot)");
+    if (!any) throw SceneError(origin + ": not an octomap file (.ot)" + said.complaints());
     auto* occupancy = dynamic_cast<octomap::OcTree*>(any.get());
     if (occupancy == nullptr) throw SceneError(origin + ": octomap of type " + any->getTreeType() + ", expected OcTree");
     any.release();
@@ -217,7 +251,8 @@ std::size_t writeSceneOctomap(const Scene& scene, double resolution, const std::
   }
   if (occupied == 0) throw SceneError(path + ": no obstacle fills a cell at resolution " + std::to_string(resolution) + " m");
   tree.prune();
-  if (!tree.writeBinary(path)) throw SceneError(path + ": cannot write octomap file");
+  OctomapOutput said;
+  if (!tree.writeBinary(path)) throw SceneError(path + ": cannot write octomap file" + said.complaints());
   return occupied;
 }
 

@@ -213,8 +213,11 @@ TEST(OctomapObstacle, BadFilesAreRefused) {
   write(dir.file("map.vox"), "x");
   const std::string origin = dir.file("scene.yaml");
   const std::string prefix = origin + ": line 4: obstacles[0].file: ";
+  // The reason in the project's words, then octomap's own.
   EXPECT_EQ(errorOf(sceneWith("{type: octomap, file: junk.bt}"), origin),
-            prefix + dir.file("junk.bt") + ": not an octomap binary file (.bt)");
+            prefix + dir.file("junk.bt") +
+                ": not an octomap binary file (.bt) (octomap: WARNING: Unknown keyword in OcTree header, skipping: "
+                "nonsense; ERROR: Error reading OcTree header)");
   EXPECT_EQ(errorOf(sceneWith("{type: octomap, file: map.vox}"), origin),
             prefix + dir.file("map.vox") + ": an octomap file ends in .bt (binary) or .ot, got \".vox\"");
   EXPECT_EQ(errorOf(sceneWith("{type: octomap, file: absent.bt}"), origin),
