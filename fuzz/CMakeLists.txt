@@ -4,8 +4,10 @@
 #  - OMPL_DDP_FUZZ=ON with clang: fuzz_<name> is a libFuzzer binary; ctest runs each for
 #    OMPL_DDP_FUZZ_SECONDS (label fuzz).
 set(OMPL_DDP_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzzer runs under ctest")
-set(harnesses scene dataset pose)
+set(harnesses scene mesh octomap dataset pose)
 set(scene_libs ompl_ddp_scene)
+set(mesh_libs ompl_ddp_scene)
+set(octomap_libs ompl_ddp_scene)
 set(dataset_libs ompl_ddp_data)
 set(pose_libs ompl_ddp_geometry)
 # The checkpoint loader and the planner parameters: the libtorch stages, which the fuzz build
@@ -31,7 +33,7 @@ foreach(h ${harnesses})
                      -timeout=20 -print_final_stats=1 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/artifacts/${h}-
                      ${work} ${corpus} ${regressions})
     set_tests_properties(fuzz_${h} PROPERTIES LABELS fuzz TIMEOUT 600
-                         ENVIRONMENT "OPENBLAS_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=1")
+                         ENVIRONMENT "OPENBLAS_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=1;LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/scripts/lsan.supp")
   else()
     add_executable(replay_${h} fuzz_${h}.cpp replay_main.cpp)
     target_link_libraries(replay_${h} PRIVATE ${${h}_libs})

@@ -156,9 +156,52 @@ std::shared_ptr<const TriangleMesh> fromAssimp(const aiScene* scene, const std::
   return mesh;
 }
 
+// liboctomap's readers trust the file: a node list that claims more levels than the tree has,
+// or ends early, sends them into unbounded recursion. So the node list is walked here first,
+// without recursion: every node within the tree's 16 levels, the list ending exactly at the
+// end of the file. .bt: two bytes of eight 2-bit child codes per inner node (11 = the child
+// has children, read next, depth first); .ot: a 4-byte value and a byte of child flags per node.
+void checkOctomapNodes(const std::string& bytes, bool binary, const std::string& origin) {
+  const std::size_t header_end = bytes.find("\ndata\n");
+  if (header_end == std::string::npos || header_end > 4096) {
+    throw SceneError(origin + (binary ? ": not an octomap binary file (.bt)" : ": not an octomap file (.ot)") +
+                     ": no \"data\" line in the header");
+  }
+  constexpr int kLevels = 16;
+  std::size_t at = header_end + 6;
+  std::vector<int> pending{0};  // depths of the nodes still to read, last first
+  while (!pending.empty()) {
+    const int depth = pending.back();
+    pending.pop_back();
+    if (depth > kLevels) throw SceneError(origin + ": corrupt octomap: nodes below the tree's 16 levels");
+    const std::size_t node_bytes = binary ? 2 : 5;
+    if (at + node_bytes > bytes.size()) throw SceneError(origin + ": corrupt octomap: the node list ends early (at byte " + std::to_string(at) + ")");
+    std::vector<int> children;
+    if (binary) {
+      for (int b = 0; b < 2; ++b) {
+        const auto codes = static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(b)]);
+        for (int i = 0; i < 4; ++i) {
+          if (((codes >> (2 * i)) & 3u) == 3u) children.push_back(depth + 1);
+        }
+      }
+    } else {
+      const auto flags = static_cast<unsigned char>(bytes[at + 4]);
+      for (int i = 0; i < 8; ++i) {
+        if ((flags >> i) & 1u) children.push_back(depth + 1);
+      }
+    }
+    at += node_bytes;
+    pending.insert(pending.end(), children.begin(), children.end());
+  }
+  if (at != bytes.size()) {
+    throw SceneError(origin + ": corrupt octomap: " + std::to_string(bytes.size() - at) + " bytes after the node list");
+  }
+}
+
 // No aiProcess_PreTransformVertices: it merges the meshes that share a material, and the
 // file's parts must stay apart (see fromAssimp). The node transforms are applied there.
-constexpr unsigned kAssimpSteps = aiProcess_Triangulate | aiProcess_SortByPType;
+// Validation first: assimp's later steps abort on a malformed mesh instead of failing.
+constexpr unsigned kAssimpSteps = aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType;
 
 }  // namespace
 
@@ -182,6 +225,7 @@ std::shared_ptr<const TriangleMesh> readMeshFile(const std::string& path, const 
 
 std::shared_ptr<const OccupancyMap> readOctomapBytes(const std::string& bytes, bool binary, const std::string& origin,
                                                      const Eigen::Vector3d& position) {
+  checkOctomapNodes(bytes, binary, origin);
   std::istringstream in(bytes);
   std::shared_ptr<octomap::OcTree> tree;
   if (binary) {

@@ -7,6 +7,7 @@
 #include <octomap/OcTree.h>
 
 #include "../support/run.h"
+#include "ompl_ddp/util/atomic_file.h"
 #include "ompl_ddp/scene/scene.h"
 #include "ompl_ddp/scene/world.h"
 
@@ -213,11 +214,21 @@ TEST(OctomapObstacle, BadFilesAreRefused) {
   write(dir.file("map.vox"), "x");
   const std::string origin = dir.file("scene.yaml");
   const std::string prefix = origin + ": line 4: obstacles[0].file: ";
-  // The reason in the project's words, then octomap's own.
   EXPECT_EQ(errorOf(sceneWith("{type: octomap, file: junk.bt}"), origin),
-            prefix + dir.file("junk.bt") +
-                ": not an octomap binary file (.bt) (octomap: WARNING: Unknown keyword in OcTree header, skipping: "
-                "nonsense; ERROR: Error reading OcTree header)");
+            prefix + dir.file("junk.bt") + ": not an octomap binary file (.bt): no \"data\" line in the header");
+  // The node list is checked before liboctomap reads it (which recurses without a bound on a
+  // list that claims more levels than the tree has, or ends early).
+  const std::string table = ompl_ddp::util::readFile(ompl_ddp::testing::sourcePath("config/scenes/maps/table.bt"));
+  write(dir.file("short.bt"), table.substr(0, table.size() - 3));
+  EXPECT_EQ(errorOf(sceneWith("{type: octomap, file: short.bt}"), origin).find(prefix + dir.file("short.bt") +
+                                                                              ": corrupt octomap: the node list ends early"),
+            0u);
+  write(dir.file("long.bt"), table + "xyz");
+  EXPECT_EQ(errorOf(sceneWith("{type: octomap, file: long.bt}"), origin),
+            prefix + dir.file("long.bt") + ": corrupt octomap: 3 bytes after the node list");
+  write(dir.file("deep.bt"), table.substr(0, table.find("\ndata\n") + 6) + std::string(200, '\xff'));
+  EXPECT_EQ(errorOf(sceneWith("{type: octomap, file: deep.bt}"), origin),
+            prefix + dir.file("deep.bt") + ": corrupt octomap: nodes below the tree's 16 levels");
   EXPECT_EQ(errorOf(sceneWith("{type: octomap, file: map.vox}"), origin),
             prefix + dir.file("map.vox") + ": an octomap file ends in .bt (binary) or .ot, got \".vox\"");
   EXPECT_EQ(errorOf(sceneWith("{type: octomap, file: absent.bt}"), origin),
