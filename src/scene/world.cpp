@@ -306,46 +306,63 @@ DistanceResult CollisionWorld::Impl::query(const Eigen::Vector3d& p, bool neares
     fcl::CollisionObjectd* probe;
     Eigen::Vector3d p;
     DistanceResult best;
-    // Obstacles already measured (the first few; a repeat beyond them only costs time).
-    std::array<std::size_t, 16> seen{};  // entries, not obstacles
-    std::size_t seen_count{0};
-    std::size_t best_entry{static_cast<std::size_t>(-1)};
-    void consider(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b) {
-      const auto i = reinterpret_cast<std::size_t>((a == probe ? b : a)->getUserData());
-      if (std::find(seen.begin(), seen.begin() + static_cast<std::ptrdiff_t>(seen_count), i) !=
-          seen.begin() + static_cast<std::ptrdiff_t>(seen_count)) {
-        return;
-      }
-      if (seen_count < seen.size()) seen[seen_count++] = i;
+    void consider(const fcl::CollisionObjectd* object) {  // each leaf of the tree is visited once
+      const auto i = reinterpret_cast<std::size_t>(object->getUserData());
       const DistanceResult d = impl->signedDistance(i, p, *probe, nearest);
-      if (d.distance < best.distance) best = d, best_entry = i;
+      if (d.distance < best.distance) best = d;
     }
   } q{this, nearest, &probe, p, best};
-  // Warm start: the obstacle nearest to this thread's previous point in this world. Consecutive
-  // queries (states along a path) mostly share it, and its distance, an upper bound on the
-  // answer, lets the tree skip every box farther than that from its first leaf on.
-  thread_local std::pair<const Impl*, std::size_t> previous{nullptr, 0};
-  if (previous.first == this && previous.second < entries.size()) {
-    fcl::CollisionObjectd* object = entries[previous.second].object.get();
-    q.consider(object, &probe);
+  // Depth first through FCL's AABB tree, the nearer child first, skipping every box farther
+  // than the best distance so far (squared distances, no square roots). Once p is found inside
+  // an obstacle, only the boxes that hold p are visited: the most negative distance wins, as it
+  // would in a walk over every obstacle.
+  const auto& tree = manager.getTree();
+  const auto* nodes = tree.getNodes();
+  const auto boxDistance2 = [&p](const fcl::AABBd& bv) {
+    const Eigen::Vector3d out = (bv.min_ - p).cwiseMax(p - bv.max_).cwiseMax(0.0);
+    return out.squaredNorm();
+  };
+  const auto farther = [&q](double d2) {
+    return q.best.distance > 0 ? d2 >= q.best.distance * q.best.distance : d2 > 0;
+  };
+  // The stack lives on the call's stack (a balanced tree of a million obstacles is 20 deep);
+  // a deeper, unbalanced tree spills into a vector.
+  std::array<std::pair<std::size_t, double>, 96> fixed;
+  std::size_t top = 0;
+  std::vector<std::pair<std::size_t, double>> spill;
+  const auto push = [&](std::size_t id, double d2) {
+    if (top < fixed.size()) {
+      fixed[top++] = {id, d2};
+    } else {
+      spill.emplace_back(id, d2);
+    }
+  };
+  push(tree.getRoot(), boxDistance2(nodes[tree.getRoot()].bv));
+  while (top > 0) {
+    std::pair<std::size_t, double> next;
+    if (!spill.empty()) {
+      next = spill.back();
+      spill.pop_back();
+    } else {
+      next = fixed[--top];
+    }
+    if (farther(next.second)) continue;
+    const auto& node = nodes[next.first];
+    if (node.isLeaf()) {
+      q.consider(static_cast<const fcl::CollisionObjectd*>(node.data));
+      continue;
+    }
+    const std::size_t a = node.children[0], b = node.children[1];
+    const double da = boxDistance2(nodes[a].bv), db = boxDistance2(nodes[b].bv);
+    // The nearer child on top, so that it is visited first.
+    if (da <= db) {
+      push(b, db);
+      push(a, da);
+    } else {
+      push(a, da);
+      push(b, db);
+    }
   }
-  // The nearest obstacle through the tree's distance search, which skips boxes farther than the
-  // best distance so far; a box that holds p is at distance 0, so p inside an obstacle is found
-  // there. Then, if p is inside one, every other obstacle whose box holds p (the most negative
-  // distance wins, as for a walk over all of them).
-  manager.distance(&probe, &q, [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& dist) {
-    auto* query = static_cast<Query*>(data);
-    query->consider(a, b);
-    dist = query->best.distance;
-    return false;
-  });
-  if (q.best.distance <= 0.0) {
-    manager.collide(&probe, &q, [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
-      static_cast<Query*>(data)->consider(a, b);
-      return false;
-    });
-  }
-  if (q.best_entry < entries.size()) previous = {this, q.best_entry};
   return q.best;
 }
 
