@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Writes config/scenes/meshes/table.obj: the example mesh obstacle of config/scenes/table.yaml.
 
 A small table in the training workspace (x 0.3..0.5, y -0.25..0.25, z 0.3..0.6): a top of
