@@ -5,13 +5,15 @@
 # again after a kill and each training continues from its last checkpoint.
 #   scripts/train_models.sh SCENE.yaml OUT_DIR
 # Work files (data set, logs, snapshots) go to OUT_DIR/work/. Environment: STEPS (training
-# steps, default 20000), PATHS (data set size, default 60000), DDP (the ddp binary).
+# steps of the dense model, default 20000), SPARSE_STEPS (of the sparse model, default 8000),
+# PATHS (data set size, default 60000), DDP (the ddp binary).
 set -euo pipefail
 [ $# -eq 2 ] || { echo "usage: $0 SCENE.yaml OUT_DIR" >&2; exit 2; }
 scene=$1 out=$2
 root=$(cd "$(dirname "$0")/.." && pwd)
 ddp=${DDP:-$root/build/ddp}
 steps=${STEPS:-20000}
+sparse_steps=${SPARSE_STEPS:-8000}
 paths=${PATHS:-60000}
 [ -f "$scene" ] || { echo "$0: $scene: no such scene file" >&2; exit 1; }
 [ -x "$ddp" ] || { echo "$0: $ddp: build first (sudo bash scripts/setup.sh build)" >&2; exit 1; }
@@ -23,17 +25,21 @@ start=$(date +%s)
 # The recipe (models/README.md): straight lines of 65 states, the Eq-Net over positions,
 # orientations by progress, x0 prediction with min-SNR weighting, pauses at one or both ends
 # and free waits at both.
-recipe=(--steps "$steps" --arch eqnet --dim 64 --blocks 4 --kernel 5 --orientation progress --prediction x0
+recipe=(--arch eqnet --dim 64 --blocks 4 --kernel 5 --orientation progress --prediction x0
         --loss-weighting min-snr --min-snr-gamma 5 --batch 32 --lr 2e-4 --ema 0.995 --diffusion-steps 200
         --cond-dropout 0.25 --inpaint-prob 0.5 --max-inpaint 8 --pause-both 0.5 --free-pause 24
-        --free-pause-start 8 --seed 0 --threads 1 --checkpoint-every 2000 --snapshot-every 4000)
+        --free-pause-start 8 --seed 0 --threads 1 --checkpoint-every 2000)
 
 echo "== data set ($paths straight paths)"
 [ -f "$work/data.npz" ] || "$ddp" generate --quiet --scene "$scene" --paths "$paths" --length 64 --seed 0 --out "$work/data.npz"
 
-echo "== training dense and sparse side by side ($steps steps each; logs in $work/)"
+echo "== training dense ($steps steps) and sparse ($sparse_steps steps) side by side; logs in $work/"
+# The sparse model labels states closer than 4 cm to an obstacle as collisions (--sparse-margin)
+# and trains SPARSE_STEPS (default 8000) with a snapshot every 2000: its validity peaks early.
 for reward in dense sparse; do
-  "$ddp" train --data "$work/data.npz" --reward $reward --out "$work/$reward.ckpt" "${recipe[@]}" --resume \
+  extra=(--steps "$steps" --snapshot-every 4000)
+  [ $reward = sparse ] && extra=(--steps "$sparse_steps" --snapshot-every 2000 --sparse-margin 0.04)
+  "$ddp" train --data "$work/data.npz" --reward $reward --out "$work/$reward.ckpt" "${recipe[@]}" "${extra[@]}" --resume \
     > "$work/$reward.log" 2>&1 &
 done
 fail=0

@@ -13,6 +13,8 @@
 #include "ompl_ddp/run/closed_loop.h"
 #include "ompl_ddp/run/experiment.h"
 #include "ompl_ddp/run/experiment_tables.h"
+#include "ompl_ddp/run/viewer.h"
+#include "ompl_ddp/util/atomic_file.h"
 #include "ompl_ddp/sim/execution_io.h"
 #include "ompl_ddp/sim/frames.h"
 #include "ompl_ddp/sim/simulator.h"
@@ -253,9 +255,63 @@ void addExperiment(CLI::App& app) {
   });
 }
 
+// A JSON file given to `ddp view`: parse errors name the file.
+nlohmann::json readJson(const std::string& file, const char* flag) {
+  std::string text;
+  try {
+    text = util::readFile(file);
+  } catch (const std::exception& e) {
+    throw UsageError(std::string(flag) + ": " + e.what());
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw UsageError(std::string(flag) + ": " + file + ": not JSON (" + e.what() + ")");
+  }
+}
+
+void addView(CLI::App& app) {
+  struct Options {
+    std::string scene, out, three = "/usr/share/javascript/three";
+    std::vector<std::string> plans, runs;
+    int max_frames = 600;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("view", "Write a 3-D page (one HTML file, no server) of a scene with plans and runs");
+  cmd->add_option("--scene", opt->scene, "Scene file (YAML)")->required();
+  cmd->add_option("--plan", opt->plans, "A `ddp plan --json` result (repeatable)");
+  cmd->add_option("--run", opt->runs, "A `ddp run --json` result, optionally with its log: RUN.json[,RUN.csv] (repeatable)");
+  cmd->add_option("--max-frames", opt->max_frames, "Arm poses kept from a run's log (every k-th row)")
+      ->capture_default_str()
+      ->check(numberIn(2, 100000));
+  cmd->add_option("--three", opt->three, "Folder of three.js (three.min.js, examples/js/controls)")->capture_default_str();
+  cmd->add_option("--out", opt->out, "Output page (.html)")->required();
+  cmd->callback([opt]() {
+    run::ViewerContent c;
+    c.scene = scene::loadScene(opt->scene);
+    c.max_frames = opt->max_frames;
+    for (const auto& f : opt->plans) c.plans.emplace_back(std::filesystem::path(f).stem().string(), readJson(f, "--plan"));
+    for (const auto& spec : opt->runs) {
+      const auto comma = spec.find(',');
+      run::ViewerRun r;
+      const std::string file = spec.substr(0, comma);
+      r.label = std::filesystem::path(file).stem().string();
+      r.result = readJson(file, "--run");
+      if (comma != std::string::npos) r.log_csv = spec.substr(comma + 1);
+      c.runs.push_back(r);
+    }
+    const nlohmann::json data = run::viewerData(c);
+    run::writeViewer(opt->out, data, opt->three);
+    const run::ViewerCounts n = run::viewerCounts(data);
+    std::printf("view %s: scene '%s', %d obstacles, %d paths, %d runs\n", opt->out.c_str(), c.scene.name.c_str(), n.obstacles,
+                n.paths, n.runs);
+  });
+}
+
 }  // namespace
 
 void addRunCommands(CLI::App& app) {
+  addView(app);
   addRun(app);
   addExperiment(app);
 }

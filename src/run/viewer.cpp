@@ -1,0 +1,181 @@
+#include "ompl_ddp/run/viewer.h"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "ompl_ddp/scene/scene_json.h"
+#include "ompl_ddp/sim/kinematics.h"
+#include "ompl_ddp/util/atomic_file.h"
+#include "ompl_ddp/util/json.h"
+#include "viewer/page.h"
+
+namespace ompl_ddp::run {
+
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument(what); }
+
+// Obstacles as the page draws them: boxes, spheres, mesh triangles (flat vertex and index
+// lists), octomap cells (boxes).
+json obstacles(const scene::Scene& s) {
+  json out = json::array();
+  for (const auto& o : s.obstacles) {
+    if (const auto* b = std::get_if<scene::Box>(&o)) {
+      out.push_back({{"type", "box"}, {"min", b->min}, {"max", b->max}});
+    } else if (const auto* sp = std::get_if<scene::Sphere>(&o)) {
+      out.push_back({{"type", "sphere"}, {"center", sp->center}, {"radius", sp->radius}});
+    } else if (const auto* m = std::get_if<scene::Mesh>(&o)) {
+      std::vector<float> v;
+      std::vector<int> f;
+      for (const auto& p : m->geometry->vertices) v.insert(v.end(), {float(p.x()), float(p.y()), float(p.z())});
+      for (const auto& t : m->geometry->triangles) f.insert(f.end(), {t[0], t[1], t[2]});
+      out.push_back({{"type", "mesh"}, {"file", m->file}, {"vertices", v}, {"triangles", f}});
+    } else {
+      const auto& map = *std::get<scene::Octomap>(o).map;
+      std::vector<float> cells;
+      for (const auto& c : map.cells) {
+        cells.insert(cells.end(), {float(c.min.x()), float(c.min.y()), float(c.min.z()), float(c.max.x()),
+                                   float(c.max.y()), float(c.max.z())});
+      }
+      out.push_back({{"type", "cells"}, {"file", std::get<scene::Octomap>(o).file}, {"cells", cells}});
+    }
+  }
+  return out;
+}
+
+// A path of poses [x y z qx qy qz qw] or positions [x y z].
+json path(const json& p, const std::string& where) {
+  if (!p.is_array() || p.empty()) bad(where + ": expected a non-empty list of poses");
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p[i].is_array() || (p[i].size() != 3 && p[i].size() != 7)) {
+      bad(where + "[" + std::to_string(i) + "]: expected [x, y, z] or [x, y, z, qx, qy, qz, qw]");
+    }
+    for (const auto& v : p[i]) {
+      if (!v.is_number() || !std::isfinite(v.get<double>())) bad(where + "[" + std::to_string(i) + "]: not a finite number");
+    }
+  }
+  return p;
+}
+
+json plan(const std::string& label, const json& j) {
+  if (!j.is_object() || !j.contains("path")) bad(label + ": not a `ddp plan --json` result (no \"path\")");
+  json samples = json::array();
+  if (j.contains("all_samples")) {
+    for (std::size_t i = 0; i < j["all_samples"].size(); ++i) {
+      const json& s = j["all_samples"][i];
+      const std::string where = label + ": all_samples[" + std::to_string(i) + "]";
+      if (!s.is_object() || !s.contains("path")) bad(where + ": no \"path\"");
+      samples.push_back({{"valid", s.value("valid", false)}, {"path", path(s["path"], where + ".path")}});
+    }
+  }
+  return {{"label", label},
+          {"strategy", j.value("strategy", "")},
+          {"valid", j.value("valid", false)},
+          {"path", path(j["path"], label + ": path")},
+          {"samples", samples}};
+}
+
+// The rows of a `ddp run --log` CSV: time, joints, contact flag; every k-th row kept.
+json armFrames(const std::string& file, int max_frames) {
+  const std::string text = util::readFile(file);
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("t,q1,q2,q3,q4,q5,q6,q7,", 0) != 0) {
+    bad(file + ": not a `ddp run --log` file (its header starts \"t,q1,...,q7,\")");
+  }
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) {
+    if (!line.empty()) rows.push_back(line);
+  }
+  if (rows.empty()) bad(file + ": no rows");
+  const std::size_t k = (rows.size() + static_cast<std::size_t>(max_frames) - 1) / static_cast<std::size_t>(max_frames);
+  json t = json::array(), arm = json::array();
+  for (std::size_t r = 0; r < rows.size(); r += k) {
+    std::istringstream cells(rows[r]);
+    std::string cell;
+    std::vector<double> v;
+    for (int c = 0; c < 8 && std::getline(cells, cell, ','); ++c) {
+      char* end = nullptr;
+      const double x = std::strtod(cell.c_str(), &end);
+      if (end == cell.c_str() || !std::isfinite(x)) bad(file + ": row " + std::to_string(r + 2) + ": column " + std::to_string(c + 1) + " is not a number");
+      v.push_back(x);
+    }
+    if (v.size() != 8) bad(file + ": row " + std::to_string(r + 2) + ": fewer than 8 columns");
+    sim::Vector7d q;
+    for (int i = 0; i < 7; ++i) q[i] = v[static_cast<std::size_t>(i + 1)];
+    const sim::PandaFrames f = sim::pandaFrames(q);
+    std::vector<float> points{0.f, 0.f, 0.f};
+    for (const auto& joint : f.joint) {
+      points.insert(points.end(), {float(joint.translation().x()), float(joint.translation().y()), float(joint.translation().z())});
+    }
+    for (const auto* frame : {&f.flange, &f.tcp}) {
+      points.insert(points.end(), {float(frame->translation().x()), float(frame->translation().y()), float(frame->translation().z())});
+    }
+    t.push_back(v[0]);
+    arm.push_back(points);
+  }
+  return {{"t", t}, {"arm", arm}, {"rows", rows.size()}, {"every", k}};
+}
+
+json runEntry(const ViewerRun& r, int max_frames) {
+  const json& j = r.result;
+  if (!j.is_object() || !j.contains("executed_path")) bad(r.label + ": not a `ddp run --json` result (no \"executed_path\")");
+  json e = {{"label", r.label},
+            {"planner", j.value("planner", "")},
+            {"reached", j.value("reached", false)},
+            {"executed", path(j["executed_path"], r.label + ": executed_path")},
+            {"contacts", j.contains("contact_points") ? j["contact_points"] : json::array()}};
+  if (!r.log_csv.empty()) e["frames"] = armFrames(r.log_csv, max_frames);
+  return e;
+}
+
+}  // namespace
+
+json viewerData(const ViewerContent& c) {
+  if (c.max_frames < 2) bad("max_frames must be >= 2");
+  json plans = json::array(), runs = json::array();
+  for (const auto& [label, j] : c.plans) plans.push_back(plan(label, j));
+  for (const auto& r : c.runs) runs.push_back(runEntry(r, c.max_frames));
+  return {{"scene", {{"name", c.scene.name},
+                     {"workspace", {{"min", c.scene.workspace_min}, {"max", c.scene.workspace_max}}},
+                     {"obstacles", obstacles(c.scene)}}},
+          {"plans", plans},
+          {"runs", runs}};
+}
+
+ViewerCounts viewerCounts(const json& data) {
+  ViewerCounts n;
+  n.obstacles = static_cast<int>(data.at("scene").at("obstacles").size());
+  for (const auto& p : data.at("plans")) n.paths += 1 + static_cast<int>(p.at("samples").size());
+  n.runs = static_cast<int>(data.at("runs").size());
+  n.paths += n.runs;
+  return n;
+}
+
+void writeViewer(const std::string& file, const json& data, const std::string& three_dir) {
+  const auto script = [&](const std::string& relative) {
+    const std::string p = (std::filesystem::path(three_dir) / relative).string();
+    if (!std::filesystem::exists(p)) bad(p + ": three.js not found (install Debian's libjs-three)");
+    return util::readFile(p);
+  };
+  // "</" inside the inlined JSON would end the script element early.
+  std::string text = data.dump();
+  for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 2)) text.replace(at, 2, "<\\/");
+  std::string page = viewer::kPage;
+  const auto put = [&page](const std::string& mark, const std::string& value) {
+    const std::size_t at = page.find(mark);
+    if (at == std::string::npos) bad("viewer page template lacks " + mark);
+    page.replace(at, mark.size(), value);
+  };
+  put("@@THREE@@", script("three.min.js"));
+  put("@@ORBIT@@", script("examples/js/controls/OrbitControls.js"));
+  put("@@DATA@@", text);
+  put("@@TITLE@@", "ompl_ddp: " + data.at("scene").at("name").get<std::string>());
+  util::writeFileAtomically(file, page);
+}
+
+}  // namespace ompl_ddp::run
