@@ -15,6 +15,7 @@ packages=(build-essential cmake pkg-config git
   libtorch-dev libopenblas0-openmp libmujoco-dev libqhull-dev
   libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-numpy python3-yaml
+  libjs-three chromium
   clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do

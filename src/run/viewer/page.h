@@ -205,7 +205,6 @@ window.addEventListener('error', function (e) {
     camera.aspect = window.innerWidth / window.innerHeight; camera.updateProjectionMatrix();
     renderer.setSize(window.innerWidth, window.innerHeight);
   });
-  var drawn = false;
   function frame(now) {
     if (playing && longest) {
       if (last !== null) showTime(Math.min(end, simTime + (now - last) / 1000));
@@ -217,13 +216,13 @@ window.addEventListener('error', function (e) {
     }
     controls.update();
     renderer.render(scene, camera);
-    if (!drawn) {
-      drawn = true;
-      document.body.setAttribute('data-ready', JSON.stringify({obstacles: data.scene.obstacles.length, paths: paths,
-                                                               runs: data.runs.length}));
-    }
     requestAnimationFrame(frame);
   }
+  // The first frame is drawn before the script ends, so the page says it has drawn before its
+  // load event. ms: from the start of the page's navigation to that first frame.
+  renderer.render(scene, camera);
+  document.body.setAttribute('data-ready', JSON.stringify({obstacles: data.scene.obstacles.length, paths: paths,
+                                                           runs: data.runs.length, ms: Math.round(performance.now())}));
   requestAnimationFrame(frame);
 })();
 </script>

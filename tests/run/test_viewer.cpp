@@ -1,0 +1,160 @@
+// `ddp view` in a real browser: the page opens from disk in headless Chromium, says it has drawn
+// (data-ready with its counts, checked against the input files), logs no error, and its
+// screenshot is not blank in the middle. A run log of 60 000 rows opens in under 2 s. Bad input
+// files are refused naming the flag and the file.
+#include <chrono>
+#include <fstream>
+#include <regex>
+
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <nlohmann/json.hpp>
+
+#include "../support/run.h"
+#include "../support/tiny_model.h"
+#include "ompl_ddp/util/atomic_file.h"
+
+namespace {
+
+using ompl_ddp::testing::runCommand;
+using ompl_ddp::testing::sourcePath;
+using ompl_ddp::testing::TempDir;
+using ompl_ddp::testing::tinyModels;
+
+std::string ddp(const std::string& args) { return std::string(DDP_EXE) + " " + args; }
+
+// Headless Chromium with WebGL on SwiftShader (no GPU here); its own profile per call. The DOM
+// is dumped after the load event (the page draws its first frame before it); the screenshot
+// waits for a few seconds of the page's own (virtual) time.
+std::string chromium(const TempDir& dir, const std::string& page, const std::string& what) {
+  const bool shot = what.rfind("--screenshot", 0) == 0;
+  return "chromium --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --use-angle=swiftshader"
+         " --user-data-dir=" + dir.file(shot ? "profile-shot" : "profile-dom") + " --window-size=1200,800" +
+         (shot ? " --virtual-time-budget=4000" : "") + " --enable-logging=stderr --v=0 " + what + " file://" + page;
+}
+
+struct Opened {
+  nlohmann::json ready;  // the page's data-ready attribute
+  std::string errors;    // its data-errors attribute, "" when none
+  std::string console;   // console lines Chromium logged
+};
+
+Opened open(const TempDir& dir, const std::string& page) {
+  const auto r = runCommand(chromium(dir, page, "--dump-dom") + " 2> " + dir.file("console.txt"));
+  EXPECT_EQ(r.exit_code, 0) << r.output.substr(0, 500);
+  Opened o;
+  std::smatch m;
+  if (std::regex_search(r.output, m, std::regex("data-ready=\"([^\"]*)\""))) {
+    o.ready = nlohmann::json::parse(std::regex_replace(m[1].str(), std::regex("&quot;"), "\""));
+  }
+  if (std::regex_search(r.output, m, std::regex("data-errors=\"([^\"]*)\""))) o.errors = m[1].str();
+  std::ifstream console(dir.file("console.txt"));
+  for (std::string line; std::getline(console, line);) {
+    if (line.find("CONSOLE") != std::string::npos && line.find("GL Driver Message") == std::string::npos) o.console += line + "\n";
+  }
+  return o;
+}
+
+// Share of non-background pixels in the middle fifth of a PNG screenshot.
+double centreInk(const std::string& png) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, png.c_str())) return -1;
+  image.format = PNG_FORMAT_RGB;
+  std::vector<unsigned char> rgb(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr)) return -1;
+  int ink = 0, all = 0;
+  for (unsigned y = image.height * 2 / 5; y < image.height * 3 / 5; ++y) {
+    for (unsigned x = image.width * 2 / 5; x < image.width * 3 / 5; ++x) {
+      const unsigned char* p = &rgb[3 * (y * image.width + x)];
+      ++all;
+      ink += std::abs(p[0] - 0xf4) + std::abs(p[1] - 0xf6) + std::abs(p[2] - 0xf9) > 24;
+    }
+  }
+  return static_cast<double>(ink) / all;
+}
+
+TEST(Viewer, OpensInChromiumWithTheCountsOfItsInputsAndNoError) {
+  TempDir dir("viewer");
+  const std::string scene = sourcePath("config/scenes/scn1.yaml");
+  auto r = runCommand(ddp("plan --scene " + scene + " --models " + tinyModels().dir +
+                          " --query across --horizon 32 --samples 3 --steps 4 --harmonize 0 --json > " + dir.file("plan.json")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = runCommand(ddp("run --scene " + scene + " --planner RRTConnect --plan-time 0.2 --query across --time-limit 10 --seed 2 --json --log " +
+                     dir.file("run.csv") + " > " + dir.file("run.json")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto plan = nlohmann::json::parse(ompl_ddp::util::readFile(dir.file("plan.json")));
+  const auto run = nlohmann::json::parse(ompl_ddp::util::readFile(dir.file("run.json")));
+  r = runCommand(ddp("view --scene " + scene + " --plan " + dir.file("plan.json") + " --run " + dir.file("run.json") + "," +
+                     dir.file("run.csv") + " --out " + dir.file("page.html")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  const Opened o = open(dir, dir.file("page.html"));
+  ASSERT_TRUE(o.ready.is_object()) << "the page never said it had drawn; console:\n" << o.console;
+  EXPECT_EQ(o.ready["obstacles"], 1);                                        // scn1: one box
+  EXPECT_EQ(o.ready["paths"], 1 + plan["all_samples"].size() + 1);           // chosen path, samples, executed path
+  EXPECT_EQ(o.ready["runs"], 1);
+  EXPECT_EQ(o.errors, "") << o.console;
+  EXPECT_EQ(o.console.find("Uncaught"), std::string::npos) << o.console;
+  EXPECT_EQ(o.console.find(":ERROR:"), std::string::npos) << o.console;
+  EXPECT_FALSE(run["executed_path"].empty());
+
+  const std::string shot = dir.file("shot.png");
+  r = runCommand(chromium(dir, dir.file("page.html"), "--screenshot=" + shot) + " 2>/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output.substr(0, 300);
+  const double ink = centreInk(shot);
+  EXPECT_GT(ink, 0.02) << "the middle of the screenshot is blank (" << ink << " of its pixels drawn)";
+}
+
+TEST(Viewer, ARunLogOf60000RowsOpensInUnderTwoSeconds) {
+  TempDir dir("viewer_long");
+  // A 60 s log at 1 kHz: the arm sweeping joint 1, the TCP along a line.
+  std::ofstream csv(dir.file("long.csv"));
+  csv << "t,q1,q2,q3,q4,q5,q6,q7,x,y,z\n";
+  for (int i = 0; i < 60000; ++i) {
+    csv << 0.001 * (i + 1) << "," << -0.5 + 1e-5 * i << ",-0.4,0,-2.3,0,1.9,0.8,0.4,0,0.5\n";
+  }
+  csv.close();
+  const nlohmann::json run = {{"planner", "RRTConnect"}, {"reached", true},
+                              {"executed_path", {{0.4, -0.2, 0.5}, {0.4, 0.0, 0.55}, {0.4, 0.2, 0.5}}}, {"contact_points", nlohmann::json::array()}};
+  std::ofstream(dir.file("long.json")) << run.dump();
+  const auto start = std::chrono::steady_clock::now();
+  auto r = runCommand(ddp("view --scene " + sourcePath("config/scenes/scn1.yaml") + " --run " + dir.file("long.json") + "," +
+                          dir.file("long.csv") + " --out " + dir.file("long.html")));
+  const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Opened o = open(dir, dir.file("long.html"));
+  ASSERT_TRUE(o.ready.is_object()) << o.console;
+  EXPECT_EQ(o.ready["runs"], 1);
+  EXPECT_EQ(o.errors, "") << o.console;
+  // The page's own clock: from the start of its navigation (reading the 1.4 MB file, parsing
+  // three.js and the data) to its first frame drawn.
+  EXPECT_LT(o.ready["ms"].get<double>(), 2000) << "written in " << write_s << " s";
+  const std::string page = ompl_ddp::util::readFile(dir.file("long.html"));
+  EXPECT_NE(page.find("\"rows\":60000"), std::string::npos);
+  EXPECT_NE(page.find("\"every\":100"), std::string::npos) << "60 000 rows thinned to 600 arm poses";
+}
+
+TEST(Viewer, BadInputFilesAreRefusedNamingTheFlagAndTheFile) {
+  TempDir dir("viewer_bad");
+  const std::string scene = sourcePath("config/scenes/scn1.yaml");
+  std::ofstream(dir.file("text.json")) << "not json";
+  std::ofstream(dir.file("plan.json")) << R"({"strategy": "cfg-dense"})";
+  std::ofstream(dir.file("run.json")) << R"({"executed_path": [[0.4, -0.2, 0.5]]})";
+  std::ofstream(dir.file("bad.csv")) << "time,a,b\n1,2,3\n";
+  const auto refused = [&](const std::string& args, const std::string& text) {
+    const auto r = runCommand(ddp("view --scene " + scene + " " + args + " --out " + dir.file("p.html")));
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(text), std::string::npos) << args << "\n" << r.output;
+  };
+  refused("--plan " + dir.file("text.json"), "--plan: " + dir.file("text.json") + ": not JSON");
+  refused("--plan " + dir.file("absent.json"), "--plan: ");
+  refused("--plan " + dir.file("plan.json"), "plan: not a `ddp plan --json` result (no \"path\")");
+  refused("--run " + dir.file("plan.json"), "plan: not a `ddp run --json` result (no \"executed_path\")");
+  refused("--run " + dir.file("run.json") + "," + dir.file("bad.csv"), dir.file("bad.csv") + ": not a `ddp run --log` file");
+  refused("--run " + dir.file("run.json") + " --three " + dir.file("nothing"),
+          dir.file("nothing") + "/three.min.js: three.js not found (install Debian's libjs-three)");
+}
+
+}  // namespace
