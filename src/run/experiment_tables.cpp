@@ -1,4 +1,5 @@
 #include "ompl_ddp/run/experiment_tables.h"
+#include "ompl_ddp/run/viewer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -293,7 +294,28 @@ ExperimentFiles writeExperiment(const ExperimentResult& r, const std::string& ou
       files.figures.push_back(f.string());
     }
   }
+  // A 3-D page of each scene's runs (executed paths and contact points; the logs are not kept).
+  std::vector<std::string> pages;
+  const bool three = fs::exists("/usr/share/javascript/three/three.min.js");
+  for (const ExperimentScene& es : r.scenes) {
+    if (!three) break;
+    ViewerContent content;
+    content.scene = es.scene;
+    for (const ClosedLoopRun& run : r.runs) {
+      if (run.scene != es.scene.name || !run.error.empty() || run.result.executed_path.empty()) continue;
+      content.runs.push_back({run.planner + " " + run.query + " seed " + std::to_string(run.seed), nlohmann::json::parse(toJson(run)), ""});
+    }
+    const std::string page = (out / "figures" / ("view_" + es.scene.name + ".html")).string();
+    writeViewer(page, viewerData(content));
+    files.pages.push_back(page);
+    pages.push_back(page);
+  }
   files.section = sectionMarkdown(r, path_figures);
+  for (const auto& page : pages) {
+    const std::string name = fs::path(page).filename().string();
+    files.section += "3-D view of these runs (open from disk in a browser; `ddp view`): [figures/" + name + "](figures/" + name + ")\n\n";
+  }
+  if (!three) files.section += "No 3-D view: three.js is missing (install Debian's libjs-three).\n\n";
   util::addReportSection(out_dir, "closed_loop", files.section);
   return files;
 }

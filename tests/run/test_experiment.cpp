@@ -88,8 +88,13 @@ TEST(Experiment, RunsEveryPlannerPairAndSeedAndSkipsAPlannerWithoutItsModel) {
   EXPECT_TRUE(j["runs"][0].contains("executed_path"));
   EXPECT_TRUE(fs::exists(dir.file("docs/figures/runs_scn1.png")));
   EXPECT_TRUE(fs::exists(dir.file("docs/figures/frames_scn1_RRTConnect.png")));
+  ASSERT_EQ(files.pages.size(), 1u);
+  EXPECT_EQ(files.pages[0], dir.file("docs/figures/view_scn1.html"));
+  const std::string page = util::readFile(files.pages[0]);
+  EXPECT_NE(page.find("\"executed\""), std::string::npos);
   const std::string md = util::readFile(dir.file("docs/RESULTS.md"));
   EXPECT_NE(md.find("runs_scn1.png"), std::string::npos);
+  EXPECT_NE(md.find("(figures/view_scn1.html)"), std::string::npos);
   EXPECT_NE(md.find("| RRTConnect |"), std::string::npos);
   EXPECT_EQ(util::readFile(dir.file("docs/sections/closed_loop.md")), files.section) << "kept for later ddp report runs";
   // Writing again replaces the section instead of adding a second one.
