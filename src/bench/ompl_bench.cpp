@@ -184,6 +184,7 @@ OmplBenchResult runOmplBenchmark(const OmplBenchOptions& o) {
         r.first_solution = r.cost_trace.empty() ? r.time : r.cost_trace.front().first;
         const geometry::Path poses = planner::toPath(path, scene.default_orientation);
         r.length = geometry::pathLength(poses);
+        r.path = poses;
         r.smoothness = geometry::smoothness(poses);
         r.min_clearance = pathClearance(path);
         r.final_cost = path.cost(objective).value();
@@ -206,6 +207,22 @@ OmplBenchResult runOmplBenchmark(const OmplBenchOptions& o) {
     ss.getProblemDefinition()->setIntermediateSolutionCallback({});
   }
   return result;
+}
+
+nlohmann::json benchPathsJson(const OmplBenchResult& r) {
+  nlohmann::json runs = nlohmann::json::array();
+  std::map<std::pair<std::string, std::string>, int> index;
+  for (const auto& run : r.runs) {
+    nlohmann::json path = nlohmann::json::array();
+    for (const auto& p : run.path) {
+      path.push_back({p.position.x(), p.position.y(), p.position.z(), p.orientation.x(), p.orientation.y(),
+                      p.orientation.z(), p.orientation.w()});
+    }
+    runs.push_back({{"query", run.query}, {"planner", run.planner}, {"run", index[{run.query, run.planner}]++},
+                    {"solved", run.solved}, {"length", run.solved ? nlohmann::json(run.length) : nlohmann::json()},
+                    {"path", path}});
+  }
+  return {{"scene", r.scene}, {"runs", runs}};
 }
 
 std::string formatBenchTable(const OmplBenchResult& r) {

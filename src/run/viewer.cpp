@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -121,6 +122,23 @@ json armFrames(const std::string& file, int max_frames) {
   return {{"t", t}, {"arm", arm}, {"rows", rows.size()}, {"every", k}};
 }
 
+// The solved runs of a `ddp bench --paths` file, grouped by planner and query.
+json benchEntry(const std::string& label, const json& j) {
+  if (!j.is_object() || !j.contains("runs") || !j["runs"].is_array()) bad(label + ": not a `ddp bench --paths` file (no \"runs\")");
+  std::map<std::string, json> groups;
+  for (std::size_t i = 0; i < j["runs"].size(); ++i) {
+    const json& r = j["runs"][i];
+    const std::string where = label + ": runs[" + std::to_string(i) + "]";
+    if (!r.is_object() || !r.contains("planner") || !r.contains("query")) bad(where + ": no \"planner\" or \"query\"");
+    if (!r.value("solved", false) || !r.contains("path") || r["path"].empty()) continue;
+    const std::string key = r["planner"].get<std::string>() + " (" + r["query"].get<std::string>() + ")";
+    groups[key].push_back(path(r["path"], where + ".path"));
+  }
+  json out = json::array();
+  for (auto& [name, paths] : groups) out.push_back({{"label", label + ": " + name}, {"paths", paths}});
+  return out;
+}
+
 json runEntry(const ViewerRun& r, int max_frames) {
   const json& j = r.result;
   if (!j.is_object() || !j.contains("executed_path")) bad(r.label + ": not a `ddp run --json` result (no \"executed_path\")");
@@ -140,10 +158,15 @@ json viewerData(const ViewerContent& c) {
   json plans = json::array(), runs = json::array();
   for (const auto& [label, j] : c.plans) plans.push_back(plan(label, j));
   for (const auto& r : c.runs) runs.push_back(runEntry(r, c.max_frames));
+  json benches = json::array();
+  for (const auto& [label, j] : c.benches) {
+    for (auto& g : benchEntry(label, j)) benches.push_back(g);
+  }
   return {{"scene", {{"name", c.scene.name},
                      {"workspace", {{"min", c.scene.workspace_min}, {"max", c.scene.workspace_max}}},
                      {"obstacles", obstacles(c.scene)}}},
           {"plans", plans},
+          {"bench", benches},
           {"runs", runs}};
 }
 
@@ -151,6 +174,7 @@ ViewerCounts viewerCounts(const json& data) {
   ViewerCounts n;
   n.obstacles = static_cast<int>(data.at("scene").at("obstacles").size());
   for (const auto& p : data.at("plans")) n.paths += 1 + static_cast<int>(p.at("samples").size());
+  for (const auto& b : data.at("bench")) n.paths += static_cast<int>(b.at("paths").size());
   n.runs = static_cast<int>(data.at("runs").size());
   n.paths += n.runs;
   return n;

@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "ompl_ddp/bench/ompl_bench.h"
+#include "ompl_ddp/util/atomic_file.h"
 #include "sampler_flags.h"
 
 namespace ompl_ddp::cli {
@@ -16,7 +17,7 @@ namespace {
 
 void addBench(CLI::App& app) {
   struct Options {
-    std::string scene, models, planners = "all", out, table, seed_strategy = "cg";
+    std::string scene, models, planners = "all", out, table, paths, seed_strategy = "cg";
     std::vector<std::string> queries;
     double time = 2.0;
     int runs = 5;
@@ -38,6 +39,7 @@ void addBench(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Benchmark log; with several queries FILE.<query>.log each")->required();
   cmd->add_option("--query", opt->queries, "Only this query of the scene (repeatable; default: all)");
   cmd->add_option("--table", opt->table, "Also write the markdown summary to this file");
+  cmd->add_option("--paths", opt->paths, "Also write every run's solution path as JSON (for `ddp view --bench`)");
   cmd->add_option("--seed-strategy", opt->seed_strategy, "DDP strategy of the seeded planners' batch")->capture_default_str();
   cmd->add_option("--seed-ratio", opt->seed_ratio, "Fraction of the seeded planners' samples drawn from diffusion paths")
       ->check(numberIn(0, 1))
@@ -88,6 +90,7 @@ void addBench(CLI::App& app) {
       f << table;
       if (!f) throw std::runtime_error(opt->table + ": could not write the table");
     }
+    if (!opt->paths.empty()) util::writeFileAtomically(opt->paths, bench::benchPathsJson(r).dump());
   });
 }
 

@@ -273,13 +273,14 @@ nlohmann::json readJson(const std::string& file, const char* flag) {
 void addView(CLI::App& app) {
   struct Options {
     std::string scene, out, three = "/usr/share/javascript/three";
-    std::vector<std::string> plans, runs;
+    std::vector<std::string> plans, runs, benches;
     int max_frames = 600;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("view", "Write a 3-D page (one HTML file, no server) of a scene with plans and runs");
   cmd->add_option("--scene", opt->scene, "Scene file (YAML)")->required();
   cmd->add_option("--plan", opt->plans, "A `ddp plan --json` result (repeatable)");
+  cmd->add_option("--bench", opt->benches, "A `ddp bench --paths` file: OMPL planners' solution paths (repeatable)");
   cmd->add_option("--run", opt->runs, "A `ddp run --json` result, optionally with its log: RUN.json[,RUN.csv] (repeatable)");
   cmd->add_option("--max-frames", opt->max_frames, "Arm poses kept from a run's log (every k-th row)")
       ->capture_default_str()
@@ -291,6 +292,7 @@ void addView(CLI::App& app) {
     c.scene = scene::loadScene(opt->scene);
     c.max_frames = opt->max_frames;
     for (const auto& f : opt->plans) c.plans.emplace_back(std::filesystem::path(f).stem().string(), readJson(f, "--plan"));
+    for (const auto& f : opt->benches) c.benches.emplace_back(std::filesystem::path(f).stem().string(), readJson(f, "--bench"));
     for (const auto& spec : opt->runs) {
       const auto comma = spec.find(',');
       run::ViewerRun r;

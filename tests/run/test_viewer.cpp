@@ -84,16 +84,26 @@ TEST(Viewer, OpensInChromiumWithTheCountsOfItsInputsAndNoError) {
   r = runCommand(ddp("run --scene " + scene + " --planner RRTConnect --plan-time 0.2 --query across --time-limit 10 --seed 2 --json --log " +
                      dir.file("run.csv") + " > " + dir.file("run.json")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = runCommand(ddp("bench --quiet --scene " + scene + " --planners RRTConnect,RRT --query across --time 0.3 --runs 2 --out " +
+                     dir.file("bench.log") + " --paths " + dir.file("bench.json")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto bench = nlohmann::json::parse(ompl_ddp::util::readFile(dir.file("bench.json")));
+  ASSERT_EQ(bench["runs"].size(), 4u);
+  int solved = 0;
+  for (const auto& run : bench["runs"]) solved += run["solved"].get<bool>() ? 1 : 0;
+  EXPECT_GT(solved, 0);
   const auto plan = nlohmann::json::parse(ompl_ddp::util::readFile(dir.file("plan.json")));
   const auto run = nlohmann::json::parse(ompl_ddp::util::readFile(dir.file("run.json")));
-  r = runCommand(ddp("view --scene " + scene + " --plan " + dir.file("plan.json") + " --run " + dir.file("run.json") + "," +
+  r = runCommand(ddp("view --scene " + scene + " --plan " + dir.file("plan.json") + " --bench " + dir.file("bench.json") +
+                     " --run " + dir.file("run.json") + "," +
                      dir.file("run.csv") + " --out " + dir.file("page.html")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   const Opened o = open(dir, dir.file("page.html"));
   ASSERT_TRUE(o.ready.is_object()) << "the page never said it had drawn; console:\n" << o.console;
   EXPECT_EQ(o.ready["obstacles"], 1);                                        // scn1: one box
-  EXPECT_EQ(o.ready["paths"], 1 + plan["all_samples"].size() + 1);           // chosen path, samples, executed path
+  // Chosen path, samples, the solved benchmark runs, executed path.
+  EXPECT_EQ(o.ready["paths"], 1 + plan["all_samples"].size() + solved + 1);
   EXPECT_EQ(o.ready["runs"], 1);
   EXPECT_EQ(o.errors, "") << o.console;
   EXPECT_EQ(o.console.find("Uncaught"), std::string::npos) << o.console;
@@ -152,6 +162,7 @@ TEST(Viewer, BadInputFilesAreRefusedNamingTheFlagAndTheFile) {
   refused("--plan " + dir.file("absent.json"), "--plan: ");
   refused("--plan " + dir.file("plan.json"), "plan: not a `ddp plan --json` result (no \"path\")");
   refused("--run " + dir.file("plan.json"), "plan: not a `ddp run --json` result (no \"executed_path\")");
+  refused("--bench " + dir.file("plan.json"), "plan: not a `ddp bench --paths` file (no \"runs\")");
   refused("--run " + dir.file("run.json") + "," + dir.file("bad.csv"), dir.file("bad.csv") + ": not a `ddp run --log` file");
   refused("--run " + dir.file("run.json") + " --three " + dir.file("nothing"),
           dir.file("nothing") + "/three.min.js: three.js not found (install Debian's libjs-three)");

@@ -9,6 +9,9 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "ompl_ddp/geometry/path.h"
 #include "ompl_ddp/planner/planner_factory.h"
 #include "ompl_ddp/sampling/sampler.h"
 
@@ -52,7 +55,9 @@ struct RunRecord {
   std::vector<std::pair<double, double>> cost_trace;                ///< (seconds, cost) of each improvement
   int diffusion_paths{0};        ///< diffusion paths sampled (DDP and the seeded planners)
   int valid_diffusion_paths{0};  ///< of those, valid paths to the goal
+  geometry::Path path;           ///< the solution path (poses) when solved
 };
+
 
 struct OmplBenchResult {
   std::string scene;
@@ -73,5 +78,8 @@ OmplBenchResult runOmplBenchmark(const OmplBenchOptions& options);
 
 /// The markdown summary: one row per planner over all queries and runs.
 std::string formatBenchTable(const OmplBenchResult& result);
+/// The solution paths of a benchmark as JSON (`ddp bench --paths`, read by `ddp view --bench`):
+/// {"scene", "runs": [{"query", "planner", "run", "solved", "length", "path": [[x, y, z, qx, qy, qz, qw], ...]}]}.
+nlohmann::json benchPathsJson(const OmplBenchResult& result);
 
 }  // namespace ompl_ddp::bench

@@ -1,6 +1,7 @@
 // `ddp view`: one self-contained HTML page (three.js inlined, no server, no network) that draws a
 // scene's workspace and obstacles, `ddp plan --json` results (the chosen path and all n samples,
-// valid and invalid told apart) and `ddp run --json` results (the executed TCP path, contact
+// valid and invalid told apart), OMPL planners' solution paths from `ddp bench --paths`, and
+// `ddp run --json` results (the executed TCP path, contact
 // points, and the arm from the run's CSV log at a time slider with play/pause), each toggled on
 // and off, with orbit, zoom, and the hand's orientation as small frames along a path.
 #pragma once
@@ -24,6 +25,7 @@ struct ViewerContent {
   scene::Scene scene;
   std::vector<std::pair<std::string, nlohmann::json>> plans;  ///< label, `ddp plan --json`
   std::vector<ViewerRun> runs;
+  std::vector<std::pair<std::string, nlohmann::json>> benches;  ///< label, `ddp bench --paths`
   /// Arm poses kept from a run's log: every k-th row with k = ceil(rows / max_frames).
   int max_frames{600};
 };

@@ -156,6 +156,14 @@ window.addEventListener('error', function (e) {
     });
   });
 
+  if (data.bench.length) heading('ddp bench (solved runs)');
+  var palette = [0x8c564b, 0x17becf, 0xbcbd22, 0xe377c2, 0x7f7f7f, 0x9467bd];
+  data.bench.forEach(function (b, k) {
+    var colour = palette[k % palette.length];
+    var g = group(b.label + ' (' + b.paths.length + ')', colour, true);
+    b.paths.forEach(function (p) { g.add(line(p, colour, 0.9)); frames(p, g); ++paths; });
+  });
+
   if (data.runs.length) heading('ddp run');
   var arms = [], longest = null;
   data.runs.forEach(function (r) {
