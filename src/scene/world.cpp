@@ -102,7 +102,8 @@ struct CollisionWorld::Impl {
   };
   std::vector<Entry> entries;
   std::shared_ptr<fcl::Sphered> probe;  // radius 0: FCL's sphere routines are exact for a point
-  fcl::DynamicAABBTreeCollisionManager_Arrayd manager;
+  // The pointer-based tree: FCL 0.7's array variant leaks its node arrays (LeakSanitizer).
+  fcl::DynamicAABBTreeCollisionManagerd manager;
 
   DistanceResult signedDistance(std::size_t i, const Eigen::Vector3d& p, fcl::CollisionObjectd& probe_object,
                                 bool nearest) const;
@@ -317,7 +318,7 @@ DistanceResult CollisionWorld::Impl::query(const Eigen::Vector3d& p, bool neares
   // an obstacle, only the boxes that hold p are visited: the most negative distance wins, as it
   // would in a walk over every obstacle.
   const auto& tree = manager.getTree();
-  const auto* nodes = tree.getNodes();
+  using Node = fcl::detail::NodeBase<fcl::AABBd>;
   const auto boxDistance2 = [&p](const fcl::AABBd& bv) {
     const Eigen::Vector3d out = (bv.min_ - p).cwiseMax(p - bv.max_).cwiseMax(0.0);
     return out.squaredNorm();
@@ -327,19 +328,19 @@ DistanceResult CollisionWorld::Impl::query(const Eigen::Vector3d& p, bool neares
   };
   // The stack lives on the call's stack (a balanced tree of a million obstacles is 20 deep);
   // a deeper, unbalanced tree spills into a vector.
-  std::array<std::pair<std::size_t, double>, 96> fixed;
+  std::array<std::pair<const Node*, double>, 96> fixed;
   std::size_t top = 0;
-  std::vector<std::pair<std::size_t, double>> spill;
-  const auto push = [&](std::size_t id, double d2) {
+  std::vector<std::pair<const Node*, double>> spill;
+  const auto push = [&](const Node* node, double d2) {
     if (top < fixed.size()) {
-      fixed[top++] = {id, d2};
+      fixed[top++] = {node, d2};
     } else {
-      spill.emplace_back(id, d2);
+      spill.emplace_back(node, d2);
     }
   };
-  push(tree.getRoot(), boxDistance2(nodes[tree.getRoot()].bv));
+  push(tree.getRoot(), boxDistance2(tree.getRoot()->bv));
   while (top > 0) {
-    std::pair<std::size_t, double> next;
+    std::pair<const Node*, double> next;
     if (!spill.empty()) {
       next = spill.back();
       spill.pop_back();
@@ -347,13 +348,14 @@ DistanceResult CollisionWorld::Impl::query(const Eigen::Vector3d& p, bool neares
       next = fixed[--top];
     }
     if (farther(next.second)) continue;
-    const auto& node = nodes[next.first];
+    const Node& node = *next.first;
     if (node.isLeaf()) {
       q.consider(static_cast<const fcl::CollisionObjectd*>(node.data));
       continue;
     }
-    const std::size_t a = node.children[0], b = node.children[1];
-    const double da = boxDistance2(nodes[a].bv), db = boxDistance2(nodes[b].bv);
+    const Node* a = node.children[0];
+    const Node* b = node.children[1];
+    const double da = boxDistance2(a->bv), db = boxDistance2(b->bv);
     // The nearer child on top, so that it is visited first.
     if (da <= db) {
       push(b, db);
