@@ -15,6 +15,7 @@
 
 #include "ompl_ddp/scene/scene.h"
 #include "ompl_ddp/scene/world.h"
+#include "ompl_ddp/util/format.h"
 
 namespace ompl_ddp::scene {
 
@@ -162,13 +163,47 @@ std::shared_ptr<const TriangleMesh> fromAssimp(const aiScene* scene, const std::
 // end of the file. .bt: two bytes of eight 2-bit child codes per inner node (11 = the child
 // has children, read next, depth first); .ot: a 4-byte value and a byte of child flags per node.
 void checkOctomapNodes(const std::string& bytes, bool binary, const std::string& origin) {
-  const std::size_t header_end = bytes.find("\ndata\n");
-  if (header_end == std::string::npos || header_end > 4096) {
-    throw SceneError(origin + (binary ? ": not an octomap binary file (.bt)" : ": not an octomap file (.ot)") +
-                     ": no \"data\" line in the header");
+  const std::string kind = binary ? ": not an octomap binary file (.bt)" : ": not an octomap file (.ot)";
+  const std::string first = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+  // The header is read with the same stream operations as liboctomap's readHeader, so that the
+  // node list is walked from where liboctomap will read it.
+  std::istringstream s(bytes);
+  std::string line;
+  std::getline(s, line);
+  if (line.compare(0, first.size(), first) != 0) throw SceneError(origin + kind + ": the first line is not \"" + first + "\"");
+  bool data = false;
+  std::string token;
+  const auto skipLine = [&s] {
+    char c = 0;
+    do {
+      c = static_cast<char>(s.get());
+    } while (s.good() && c != '\n');
+  };
+  while (s.good() && !data) {
+    s >> token;
+    if (token == "data") {
+      data = true;
+      skipLine();
+    } else if (token.compare(0, 1, "#") == 0) {
+      skipLine();
+    } else if (token == "id") {
+      std::string id;
+      s >> id;
+    } else if (token == "res") {
+      double res = 0;
+      s >> res;
+    } else if (token == "size") {
+      unsigned size = 0;
+      s >> size;
+    } else {
+      skipLine();
+    }
   }
+  if (!data || !s.good()) throw SceneError(origin + kind + ": no \"data\" line in the header");
+  const auto start = s.tellg();
+  if (start < 0) throw SceneError(origin + kind + ": no \"data\" line in the header");
   constexpr int kLevels = 16;
-  std::size_t at = header_end + 6;
+  std::size_t at = static_cast<std::size_t>(start);
   std::vector<int> pending{0};  // depths of the nodes still to read, last first
   while (!pending.empty()) {
     const int depth = pending.back();
@@ -198,6 +233,40 @@ void checkOctomapNodes(const std::string& bytes, bool binary, const std::string&
   }
 }
 
+// Formats whose header declares element counts (OFF, PLY): assimp allocates for the declared
+// count before reading a byte of it, so a corrupt header asks for gigabytes. Every element takes
+// at least a byte of the file: a count above the file's size is refused here.
+void checkDeclaredCounts(const std::string& bytes, const std::string& format, const std::string& origin) {
+  std::istringstream in(bytes.substr(0, std::min<std::size_t>(bytes.size(), 1 << 16)));
+  const auto tooMany = [&](double count, const std::string& what) {
+    if (!(count >= 0) || count > static_cast<double>(bytes.size())) {
+      throw SceneError(origin + ": the header declares " + util::format("%.0f", count) + " " + what + " in a file of " +
+                       std::to_string(bytes.size()) + " bytes");
+    }
+  };
+  std::string line;
+  if (format == "off") {
+    // "OFF" (or a variant such as COFF, maybe with the counts on the same line), comments, "nv nf ne".
+    std::string word;
+    in >> word;
+    if (word.find("OFF") == std::string::npos) return;
+    double nv = 0, nf = 0;
+    while (in.peek() == '\n' || in.peek() == ' ' || in.peek() == '\r' || in.peek() == '\t') in.get();
+    while (in.peek() == '#') std::getline(in, line);
+    if (in >> nv >> nf) {
+      tooMany(nv, "vertices");
+      tooMany(nf, "faces");
+    }
+  } else if (format == "ply") {
+    while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
+      std::istringstream words(line);
+      std::string keyword, name;
+      double count = 0;
+      if (words >> keyword >> name >> count && keyword == "element") tooMany(count, name + " elements");
+    }
+  }
+}
+
 // No aiProcess_PreTransformVertices: it merges the meshes that share a material, and the
 // file's parts must stay apart (see fromAssimp). The node transforms are applied there.
 // Validation first: assimp's later steps abort on a malformed mesh instead of failing.
@@ -207,6 +276,7 @@ constexpr unsigned kAssimpSteps = aiProcess_ValidateDataStructure | aiProcess_Tr
 
 std::shared_ptr<const TriangleMesh> readMeshBytes(const std::string& bytes, const std::string& hint,
                                                   const std::string& origin) {
+  checkDeclaredCounts(bytes, hint, origin);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kAssimpSteps, hint.c_str());
   if (scene == nullptr) throw SceneError(origin + ": " + importer.GetErrorString());
@@ -215,7 +285,8 @@ std::shared_ptr<const TriangleMesh> readMeshBytes(const std::string& bytes, cons
 
 std::shared_ptr<const TriangleMesh> readMeshFile(const std::string& path, const Eigen::Vector3d& position,
                                                  const Eigen::Quaterniond& orientation, const Eigen::Vector3d& scale) {
-  readBytes(path, "mesh");  // a missing or unreadable file in the project's words, not assimp's
+  // A missing or unreadable file in the project's words, not assimp's.
+  checkDeclaredCounts(readBytes(path, "mesh"), extensionOf(path), path);
   Assimp::Importer importer;
   // From the file (not memory): formats such as OBJ and DAE may name further files beside it.
   const aiScene* scene = importer.ReadFile(path, kAssimpSteps);

@@ -151,6 +151,15 @@ TEST(MeshObstacle, BadFilesAndFieldsAreRefusedWithTheSceneFileTheLineAndTheReaso
   EXPECT_EQ(junk.rfind(origin + ": line 4: obstacles[0].file: " + dir.file("junk.stl") + ": ", 0), 0u) << junk;
   EXPECT_GT(junk.size(), (origin + ": line 4: obstacles[0].file: " + dir.file("junk.stl") + ": ").size() + 5) << junk;
   EXPECT_NE(errorOf(sceneWith("{type: mesh, file: empty.obj}"), origin).find("empty.obj"), std::string::npos);
+  // A header that declares more elements than the file has bytes (assimp would allocate for them).
+  write(dir.file("huge.off"), "OFF\n4 111111111111 0\n0 0 0\n");
+  EXPECT_EQ(errorOf(sceneWith("{type: mesh, file: huge.off}"), origin),
+            origin + ": line 4: obstacles[0].file: " + dir.file("huge.off") +
+                ": the header declares 111111111111 faces in a file of 27 bytes");
+  write(dir.file("huge.ply"), "ply\nformat ascii 1.0\nelement vertex 99999999\nproperty float x\nend_header\n0\n");
+  EXPECT_EQ(errorOf(sceneWith("{type: mesh, file: huge.ply}"), origin),
+            origin + ": line 4: obstacles[0].file: " + dir.file("huge.ply") +
+                ": the header declares 99999999 vertex elements in a file of 75 bytes");
   EXPECT_EQ(errorOf(sceneWith("{type: mesh, file: box.obj, scale: [1, 0, 1]}"), origin),
             origin + ": line 4: obstacles[0].scale: must be > 0, got 0");
   EXPECT_EQ(errorOf(sceneWith("{type: mesh, file: box.obj, size: 2}"), origin),
