@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <assimp/Importer.hpp>
@@ -258,12 +259,46 @@ void checkDeclaredCounts(const std::string& bytes, const std::string& format, co
       tooMany(nf, "faces");
     }
   } else if (format == "ply") {
-    while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
-      std::istringstream words(line);
-      std::string keyword, name;
-      double count = 0;
-      if (words >> keyword >> name >> count && keyword == "element") tooMany(count, name + " elements");
+    // The header line by line, in the grammar of the format: assimp's PLY reader loops forever on
+    // some malformed headers (found by fuzz/fuzz_mesh.cpp), so nothing else reaches it.
+    const auto refuse = [&](const std::string& why) { throw SceneError(origin + ": not a PLY file: " + why); };
+    if (!std::getline(in, line) || line.substr(0, 3) != "ply" || line.find_first_not_of(" \r", 3) != std::string::npos) {
+      refuse("the first line is not \"ply\"");
     }
+    static const std::set<std::string> types = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+                                                "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+    bool format_seen = false, element_seen = false, ended = false;
+    for (int n = 2; std::getline(in, line); ++n) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      std::istringstream words(line);
+      std::string keyword;
+      words >> keyword;
+      const std::string at = "header line " + std::to_string(n) + " \"" + line.substr(0, 60) + "\"";
+      std::vector<std::string> rest;
+      for (std::string w; words >> w;) rest.push_back(w);
+      if (keyword == "end_header" && rest.empty()) {
+        ended = true;
+        break;
+      } else if (keyword == "format") {
+        if (rest.size() != 2 || (rest[0] != "ascii" && rest[0] != "binary_little_endian" && rest[0] != "binary_big_endian") ||
+            rest[1] != "1.0") {
+          refuse(at + ": expected \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
+        }
+        format_seen = true;
+      } else if (keyword == "comment" || keyword == "obj_info") {
+      } else if (keyword == "element") {
+        if (rest.size() != 2 || rest[1].find_first_not_of("0123456789") != std::string::npos) refuse(at + ": expected \"element NAME COUNT\"");
+        tooMany(std::stod(rest[1]), rest[0] + " elements");
+        element_seen = true;
+      } else if (keyword == "property") {
+        const bool scalar = rest.size() == 2 && types.count(rest[0]) > 0;
+        const bool list = rest.size() == 4 && rest[0] == "list" && types.count(rest[1]) > 0 && types.count(rest[2]) > 0;
+        if (!element_seen || !(scalar || list)) refuse(at + ": expected \"property TYPE NAME\" or \"property list TYPE TYPE NAME\" after an element");
+      } else {
+        refuse(at + ": unknown keyword");
+      }
+    }
+    if (!format_seen || !ended) refuse("no \"format\" line or no \"end_header\"");
   }
 }
 
