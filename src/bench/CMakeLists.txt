@@ -8,4 +8,4 @@ ompl_ddp_library(ompl_ddp_bench
   results_document.cpp
   report.cpp
 )
-target_link_libraries(ompl_ddp_bench PUBLIC ompl_ddp_planner ompl_ddp_sampling PRIVATE ompl_ddp_util nlohmann_json::nlohmann_json)
+target_link_libraries(ompl_ddp_bench PUBLIC ompl_ddp_planner ompl_ddp_sampling ompl_ddp_view PRIVATE ompl_ddp_util nlohmann_json::nlohmann_json)

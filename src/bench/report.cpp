@@ -8,6 +8,7 @@
 
 #include "ompl_ddp/bench/results_document.h"
 #include "ompl_ddp/bench/study_io.h"
+#include "study_text.h"
 #include "ompl_ddp/util/atomic_file.h"
 #include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/shell.h"
@@ -29,6 +30,38 @@ std::vector<std::string> availableScenes(const std::string& scene_dir) {
 }
 
 bool hasModels(const fs::path& dir) { return fs::exists(dir / "dense.ckpt") || fs::exists(dir / "sparse.ckpt"); }
+
+// The cells of the 3-D figure, for every query: the dense model at the reference return and the
+// sparse model, each horizon. Drawn when the page opens: the first query's cells at the horizon
+// nearest 128 (the paper's).
+std::vector<view::PathSet> studySets(const SceneStudies& st, double reference_return) {
+  std::vector<view::PathSet> sets;
+  for (const auto& q : st.queries) {
+    for (const char* id : {kHorizonReturnId, kSparseHorizonId}) {
+      const StudyResult* study = st.study(id);
+      if (study == nullptr) continue;
+      const bool dense = std::string(id) == kHorizonReturnId;
+      std::vector<CellResult> cells;
+      for (CellResult& c : cellsOfQuery(*study, q.name)) {
+        if (!dense || detail::sameReturn(c.spec.return_condition, reference_return)) cells.push_back(std::move(c));
+      }
+      int shown_horizon = -1;
+      for (const auto& c : cells) {
+        if (shown_horizon < 0 || std::abs(c.spec.horizon - 128) < std::abs(shown_horizon - 128)) shown_horizon = c.spec.horizon;
+      }
+      for (CellResult& c : cells) {
+        view::PathSet set;
+        set.label = q.name + ": " + (dense ? "dense c = " + detail::formatReturn(c.spec.return_condition) : std::string("sparse")) +
+                    ", horizon " + std::to_string(c.spec.horizon);
+        set.paths = std::move(c.paths);
+        for (const auto& m : c.metrics) set.valid.push_back(m.valid);
+        set.shown = &q == &st.queries.front() && c.spec.horizon == shown_horizon;
+        sets.push_back(std::move(set));
+      }
+    }
+  }
+  return sets;
+}
 
 }  // namespace
 
@@ -115,6 +148,16 @@ ReportSummary writeReport(const ReportOptions& options) {
     std::sort(summary.figures.begin(), summary.figures.end());
   }
 
+  const bool pages = !options.three_dir.empty() && view::haveThree(options.three_dir);
+  for (std::size_t i = 0; pages && i < results.size(); ++i) {
+    view::ViewerContent content;
+    content.scene = loaded[i];
+    content.sets = studySets(results[i], options.rules.dense_reference_return);
+    const std::string page = (out / "figures" / ("view_" + scenes[i] + "_studies.html")).string();
+    view::writeViewer(page, view::viewerData(content), options.three_dir);
+    summary.pages.push_back(page);
+  }
+
   std::vector<std::pair<std::string, std::string>> sections;
   if (fs::is_directory(out / "sections")) {
     for (const auto& e : fs::directory_iterator(out / "sections")) {
@@ -129,7 +172,7 @@ ReportSummary writeReport(const ReportOptions& options) {
     for (const auto& r : results) seconds += r.seconds;  // the sampling happened in the earlier run
   }
   summary.document = (out / "RESULTS.md").string();
-  util::writeFileAtomically(summary.document, formatResultsDocument(results, options.rules, command, seconds, figures, sections));
+  util::writeFileAtomically(summary.document, formatResultsDocument(results, options.rules, command, seconds, figures, pages, sections));
   return summary;
 }
 

@@ -7,7 +7,7 @@ ompl_ddp_library(ompl_ddp_run
   closed_loop.cpp
   experiment.cpp
   experiment_tables.cpp
-  viewer.cpp
+  arm_frames.cpp
 )
-target_link_libraries(ompl_ddp_run PUBLIC ompl_ddp_planner ompl_ddp_sampling ompl_ddp_sim
+target_link_libraries(ompl_ddp_run PUBLIC ompl_ddp_planner ompl_ddp_sampling ompl_ddp_sim ompl_ddp_view
                       PRIVATE ompl_ddp_util nlohmann_json::nlohmann_json)

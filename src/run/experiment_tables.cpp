@@ -1,5 +1,5 @@
 #include "ompl_ddp/run/experiment_tables.h"
-#include "ompl_ddp/run/viewer.h"
+#include "ompl_ddp/view/viewer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -296,17 +296,17 @@ ExperimentFiles writeExperiment(const ExperimentResult& r, const std::string& ou
   }
   // A 3-D page of each scene's runs (executed paths and contact points; the logs are not kept).
   std::vector<std::string> pages;
-  const bool three = fs::exists("/usr/share/javascript/three/three.min.js");
+  const bool three = view::haveThree();
   for (const ExperimentScene& es : r.scenes) {
     if (!three) break;
-    ViewerContent content;
+    view::ViewerContent content;
     content.scene = es.scene;
     for (const ClosedLoopRun& run : r.runs) {
       if (run.scene != es.scene.name || !run.error.empty() || run.result.executed_path.empty()) continue;
-      content.runs.push_back({run.planner + " " + run.query + " seed " + std::to_string(run.seed), nlohmann::json::parse(toJson(run)), ""});
+      content.runs.push_back({run.planner + " " + run.query + " seed " + std::to_string(run.seed), nlohmann::json::parse(toJson(run)), nullptr});
     }
     const std::string page = (out / "figures" / ("view_" + es.scene.name + ".html")).string();
-    writeViewer(page, viewerData(content));
+    view::writeViewer(page, view::viewerData(content));
     files.pages.push_back(page);
     pages.push_back(page);
   }

@@ -3,6 +3,7 @@ ompl_ddp_library(ompl_ddp_scene
   scene.cpp
   world.cpp
   obstacle_files.cpp
+  mesh_import.cpp
   reward.cpp
   shortest_path.cpp
   scene_json.cpp

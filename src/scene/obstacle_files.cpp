@@ -9,14 +9,12 @@
 #include <set>
 #include <sstream>
 
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <octomap/OcTree.h>
 
 #include "ompl_ddp/scene/scene.h"
 #include "ompl_ddp/scene/world.h"
 #include "ompl_ddp/util/format.h"
+#include "mesh_import.h"
 
 namespace ompl_ddp::scene {
 
@@ -81,57 +79,38 @@ double signedVolume6(const TriangleMesh& m, const std::vector<int>& piece) {
   return v;
 }
 
-std::shared_ptr<const TriangleMesh> fromAssimp(const aiScene* scene, const std::string& origin,
-                                               const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
-                                               const Eigen::Vector3d& scale) {
+std::shared_ptr<const TriangleMesh> fromImported(const std::vector<detail::ImportedMesh>& imported,
+                                                 const std::string& origin, const Eigen::Vector3d& position,
+                                                 const Eigen::Quaterniond& orientation, const Eigen::Vector3d& scale) {
   auto mesh = std::make_shared<TriangleMesh>();
   // Vertices are welded by their exact coordinates within each of the file's meshes (OBJ
   // objects and groups, DAE geometries; an STL file is one): formats such as STL store every
   // triangle's corners separately, and the inside of a mesh is only defined once neighbours
   // share them. Parts the file keeps apart stay apart where their corners touch.
   const Eigen::Matrix3d rotation = orientation.normalized().toRotationMatrix();
-  // The file's node tree places its meshes (each node's transform relative to its parent).
-  struct Placed {
-    unsigned mesh;
-    aiMatrix4x4 transform;
-  };
-  std::vector<Placed> placed;
-  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack;
-  if (scene->mRootNode != nullptr) stack.emplace_back(scene->mRootNode, scene->mRootNode->mTransformation);
-  while (!stack.empty()) {
-    const auto [node, transform] = stack.back();
-    stack.pop_back();
-    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-      if (node->mMeshes[k] < scene->mNumMeshes) placed.push_back({node->mMeshes[k], transform});
-    }
-    for (unsigned c = 0; c < node->mNumChildren; ++c) {
-      stack.emplace_back(node->mChildren[c], transform * node->mChildren[c]->mTransformation);
-    }
-  }
-  for (const Placed& pm : placed) {
-    const unsigned m = pm.mesh;
-    const aiMesh* am = scene->mMeshes[m];
+  for (std::size_t m = 0; m < imported.size(); ++m) {
+    const detail::ImportedMesh& im = imported[m];
+    const std::size_t nv = im.xyz.size() / 3;
     std::map<std::array<float, 3>, int> index;
-    std::vector<int> local(am->mNumVertices);
-    for (unsigned v = 0; v < am->mNumVertices; ++v) {
-      const aiVector3D a = pm.transform * am->mVertices[v];
-      if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.z)) {
+    std::vector<int> local(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      const std::array<float, 3> a = {im.xyz[3 * v], im.xyz[3 * v + 1], im.xyz[3 * v + 2]};
+      if (!std::isfinite(a[0]) || !std::isfinite(a[1]) || !std::isfinite(a[2])) {
         throw SceneError(origin + ": vertex " + std::to_string(v) + " of mesh " + std::to_string(m) + " is not finite");
       }
-      const auto [it, added] = index.try_emplace({a.x, a.y, a.z}, static_cast<int>(mesh->vertices.size()));
+      const auto [it, added] = index.try_emplace(a, static_cast<int>(mesh->vertices.size()));
       if (added) {
-        const Eigen::Vector3d local_point(a.x, a.y, a.z);
+        const Eigen::Vector3d local_point(a[0], a[1], a[2]);
         mesh->vertices.push_back(position + rotation * local_point.cwiseProduct(scale));
       }
       local[v] = it->second;
     }
-    for (unsigned f = 0; f < am->mNumFaces; ++f) {
-      const aiFace& face = am->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines bound nothing
-      bool in_range = true;
-      for (unsigned k = 0; k < 3; ++k) in_range = in_range && face.mIndices[k] < am->mNumVertices;
-      if (!in_range) throw SceneError(origin + ": face " + std::to_string(f) + " of mesh " + std::to_string(m) + " names a missing vertex");
-      const Eigen::Vector3i t(local[face.mIndices[0]], local[face.mIndices[1]], local[face.mIndices[2]]);
+    for (std::size_t f = 0; 3 * f < im.triangles.size(); ++f) {
+      const std::uint32_t* corner = &im.triangles[3 * f];
+      if (corner[0] >= nv || corner[1] >= nv || corner[2] >= nv) {
+        throw SceneError(origin + ": face " + std::to_string(f) + " of mesh " + std::to_string(m) + " names a missing vertex");
+      }
+      const Eigen::Vector3i t(local[corner[0]], local[corner[1]], local[corner[2]]);
       if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // degenerate after welding
       mesh->triangles.push_back(t);
     }
@@ -302,31 +281,22 @@ void checkDeclaredCounts(const std::string& bytes, const std::string& format, co
   }
 }
 
-// No aiProcess_PreTransformVertices: it merges the meshes that share a material, and the
-// file's parts must stay apart (see fromAssimp). The node transforms are applied there.
-// Validation first: assimp's later steps abort on a malformed mesh instead of failing.
-constexpr unsigned kAssimpSteps = aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType;
 
 }  // namespace
 
 std::shared_ptr<const TriangleMesh> readMeshBytes(const std::string& bytes, const std::string& hint,
-                                                  const std::string& origin) {
+                                                  const std::string& origin, double timeout_s) {
   checkDeclaredCounts(bytes, hint, origin);
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kAssimpSteps, hint.c_str());
-  if (scene == nullptr) throw SceneError(origin + ": " + importer.GetErrorString());
-  return fromAssimp(scene, origin, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Ones());
+  return fromImported(detail::importMeshBytes(bytes, hint, origin, timeout_s), origin, Eigen::Vector3d::Zero(),
+                      Eigen::Quaterniond::Identity(), Eigen::Vector3d::Ones());
 }
 
 std::shared_ptr<const TriangleMesh> readMeshFile(const std::string& path, const Eigen::Vector3d& position,
-                                                 const Eigen::Quaterniond& orientation, const Eigen::Vector3d& scale) {
+                                                 const Eigen::Quaterniond& orientation, const Eigen::Vector3d& scale,
+                                                 double timeout_s) {
   // A missing or unreadable file in the project's words, not assimp's.
   checkDeclaredCounts(readBytes(path, "mesh"), extensionOf(path), path);
-  Assimp::Importer importer;
-  // From the file (not memory): formats such as OBJ and DAE may name further files beside it.
-  const aiScene* scene = importer.ReadFile(path, kAssimpSteps);
-  if (scene == nullptr) throw SceneError(path + ": " + importer.GetErrorString());
-  return fromAssimp(scene, path, position, orientation, scale);
+  return fromImported(detail::importMeshFile(path, timeout_s), path, position, orientation, scale);
 }
 
 std::shared_ptr<const OccupancyMap> readOctomapBytes(const std::string& bytes, bool binary, const std::string& origin,

@@ -85,6 +85,7 @@ void addStudyCommands(CLI::App& app) {
   cmd->add_option("--python", opt->python, "Python with matplotlib (Debian's is /usr/bin/python3)")->capture_default_str();
   cmd->add_option("--plot-script", opt->plot_script, "The plotting script")->capture_default_str();
   cmd->add_flag("--no-figures", opt->no_figures, "Write tables and data only");
+  cmd->add_option("--three", r.three_dir, "Folder of three.js for the 3-D pages (empty: no pages)")->capture_default_str();
   cmd->add_flag("--reuse-data", r.reuse_data, "Do not sample: rebuild document and figures from OUT/data of an earlier run");
   cmd->add_option("--device", r.device, "torch device")->capture_default_str();
   cmd->add_option("--threads", opt->threads, "torch threads (1 was fastest here; 0 = libtorch's default)")
@@ -111,7 +112,10 @@ void addStudyCommands(CLI::App& app) {
       const bench::ReportSummary s = bench::writeReport(r);
       std::printf("wrote %s (%zu scene(s): ", s.document.c_str(), s.scenes.size());
       for (std::size_t i = 0; i < s.scenes.size(); ++i) std::printf("%s%s", i ? ", " : "", s.scenes[i].c_str());
-      std::printf("), %zu figure(s), in %s\n", s.figures.size(), util::formatDuration(s.seconds).c_str());
+      std::printf("), %zu figure(s), %zu 3-D page(s), in %s\n", s.figures.size(), s.pages.size(), util::formatDuration(s.seconds).c_str());
+      if (s.pages.empty() && !r.three_dir.empty()) {
+        std::fprintf(stderr, "no 3-D page: three.js not found in %s (install Debian's libjs-three, or --three DIR)\n", r.three_dir.c_str());
+      }
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }

@@ -13,7 +13,8 @@
 #include "ompl_ddp/run/closed_loop.h"
 #include "ompl_ddp/run/experiment.h"
 #include "ompl_ddp/run/experiment_tables.h"
-#include "ompl_ddp/run/viewer.h"
+#include "ompl_ddp/run/arm_frames.h"
+#include "ompl_ddp/view/viewer.h"
 #include "ompl_ddp/util/atomic_file.h"
 #include "ompl_ddp/sim/execution_io.h"
 #include "ompl_ddp/sim/frames.h"
@@ -272,7 +273,7 @@ nlohmann::json readJson(const std::string& file, const char* flag) {
 
 void addView(CLI::App& app) {
   struct Options {
-    std::string scene, out, three = "/usr/share/javascript/three";
+    std::string scene, out, three = view::kThreeDir;
     std::vector<std::string> plans, runs, benches;
     int max_frames = 600;
   };
@@ -288,23 +289,22 @@ void addView(CLI::App& app) {
   cmd->add_option("--three", opt->three, "Folder of three.js (three.min.js, examples/js/controls)")->capture_default_str();
   cmd->add_option("--out", opt->out, "Output page (.html)")->required();
   cmd->callback([opt]() {
-    run::ViewerContent c;
+    view::ViewerContent c;
     c.scene = scene::loadScene(opt->scene);
-    c.max_frames = opt->max_frames;
     for (const auto& f : opt->plans) c.plans.emplace_back(std::filesystem::path(f).stem().string(), readJson(f, "--plan"));
     for (const auto& f : opt->benches) c.benches.emplace_back(std::filesystem::path(f).stem().string(), readJson(f, "--bench"));
     for (const auto& spec : opt->runs) {
       const auto comma = spec.find(',');
-      run::ViewerRun r;
+      view::ViewerRun r;
       const std::string file = spec.substr(0, comma);
       r.label = std::filesystem::path(file).stem().string();
       r.result = readJson(file, "--run");
-      if (comma != std::string::npos) r.log_csv = spec.substr(comma + 1);
+      if (comma != std::string::npos) r.frames = run::armFrames(spec.substr(comma + 1), opt->max_frames);
       c.runs.push_back(r);
     }
-    const nlohmann::json data = run::viewerData(c);
-    run::writeViewer(opt->out, data, opt->three);
-    const run::ViewerCounts n = run::viewerCounts(data);
+    const nlohmann::json data = view::viewerData(c);
+    view::writeViewer(opt->out, data, opt->three);
+    const view::ViewerCounts n = view::viewerCounts(data);
     std::printf("view %s: scene '%s', %d obstacles, %d paths, %d runs\n", opt->out.c_str(), c.scene.name.c_str(), n.obstacles,
                 n.paths, n.runs);
   });

@@ -2,3 +2,5 @@
 ompl_ddp_torch_test(test_bench SOURCES test_studies.cpp test_verdicts.cpp test_report.cpp LABELS bench)
 target_compile_definitions(test_bench PRIVATE DDP_EXE="$<TARGET_FILE:ddp>")
 add_dependencies(test_bench ddp)
+find_package(PNG REQUIRED)
+target_link_libraries(test_bench PRIVATE PNG::PNG)

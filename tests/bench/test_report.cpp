@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <regex>
 
+#include "../support/browser.h"
 #include "../support/run.h"
 #include "../support/tiny_model.h"
 #include "ompl_ddp/bench/report.h"
@@ -103,6 +104,35 @@ TEST(Report, WritesDataFiguresAndDocumentAndTheSameNumbersTwice) {
     EXPECT_EQ(s.figures.size(), 8u);
   } else {
     GTEST_LOG_(INFO) << "no matplotlib in " << kPython << ": figures not checked";
+  }
+
+  // The 3-D page of the cells: what it says it drew is every path of the figure's cells (the
+  // dense model at the reference return and the sparse one, every horizon and query).
+  if (view::haveThree()) {
+    const fs::path page = docs / "figures" / "view_scn1_studies.html";
+    ASSERT_EQ(s.pages, std::vector<std::string>{page.string()});
+    EXPECT_NE(doc.find("(figures/view_scn1_studies.html)"), std::string::npos);
+    std::size_t drawn = 0;
+    for (const auto& c : st.study(bench::kHorizonReturnId)->cells) drawn += c.spec.return_condition == o.rules.dense_reference_return ? c.paths.size() : 0;
+    for (const auto& c : st.study(bench::kSparseHorizonId)->cells) drawn += c.paths.size();
+    EXPECT_EQ(drawn, 2u * 2u * 2u * 3u);  // 2 queries, 2 horizons, dense and sparse, 3 paths a cell
+    const Opened opened = openPage(dir, page.string());
+    ASSERT_TRUE(opened.ready.is_object()) << "the page never said it had drawn; console:\n" << opened.console;
+    EXPECT_EQ(opened.ready["obstacles"], 1);
+    EXPECT_EQ(opened.ready["paths"], drawn);
+    EXPECT_EQ(opened.errors, "") << opened.console;
+    EXPECT_EQ(opened.console.find("Uncaught"), std::string::npos) << opened.console;
+  } else {
+    GTEST_LOG_(INFO) << "no three.js in " << view::kThreeDir << ": 3-D page not checked";
+  }
+  {  // Without three.js: no page, no link.
+    auto none = o;
+    none.out_dir = dir.file("docs_no_three");
+    none.plot_command.clear();
+    none.three_dir = dir.file("absent");
+    const auto r = bench::writeReport(none);
+    EXPECT_TRUE(r.pages.empty());
+    EXPECT_EQ(util::readFile(r.document).find("view_scn1_studies.html"), std::string::npos);
   }
 
   // Same command, same numbers, same document.

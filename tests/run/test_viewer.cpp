@@ -7,10 +7,10 @@
 #include <regex>
 
 #include <gtest/gtest.h>
-#include <png.h>
 
 #include <nlohmann/json.hpp>
 
+#include "../support/browser.h"
 #include "../support/run.h"
 #include "../support/tiny_model.h"
 #include "ompl_ddp/util/atomic_file.h"
@@ -20,60 +20,13 @@ namespace {
 using ompl_ddp::testing::runCommand;
 using ompl_ddp::testing::sourcePath;
 using ompl_ddp::testing::TempDir;
+using ompl_ddp::testing::Opened;
+using ompl_ddp::testing::chromium;
+using ompl_ddp::testing::centreInk;
+using ompl_ddp::testing::openPage;
 using ompl_ddp::testing::tinyModels;
 
 std::string ddp(const std::string& args) { return std::string(DDP_EXE) + " " + args; }
-
-// Headless Chromium with WebGL on SwiftShader (no GPU here); its own profile per call. The DOM
-// is dumped after the load event (the page draws its first frame before it); the screenshot
-// waits for a few seconds of the page's own (virtual) time.
-std::string chromium(const TempDir& dir, const std::string& page, const std::string& what) {
-  const bool shot = what.rfind("--screenshot", 0) == 0;
-  return "chromium --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --use-angle=swiftshader"
-         " --user-data-dir=" + dir.file(shot ? "profile-shot" : "profile-dom") + " --window-size=1200,800" +
-         (shot ? " --virtual-time-budget=4000" : "") + " --enable-logging=stderr --v=0 " + what + " file://" + page;
-}
-
-struct Opened {
-  nlohmann::json ready;  // the page's data-ready attribute
-  std::string errors;    // its data-errors attribute, "" when none
-  std::string console;   // console lines Chromium logged
-};
-
-Opened open(const TempDir& dir, const std::string& page) {
-  const auto r = runCommand(chromium(dir, page, "--dump-dom") + " 2> " + dir.file("console.txt"));
-  EXPECT_EQ(r.exit_code, 0) << r.output.substr(0, 500);
-  Opened o;
-  std::smatch m;
-  if (std::regex_search(r.output, m, std::regex("data-ready=\"([^\"]*)\""))) {
-    o.ready = nlohmann::json::parse(std::regex_replace(m[1].str(), std::regex("&quot;"), "\""));
-  }
-  if (std::regex_search(r.output, m, std::regex("data-errors=\"([^\"]*)\""))) o.errors = m[1].str();
-  std::ifstream console(dir.file("console.txt"));
-  for (std::string line; std::getline(console, line);) {
-    if (line.find("CONSOLE") != std::string::npos && line.find("GL Driver Message") == std::string::npos) o.console += line + "\n";
-  }
-  return o;
-}
-
-// Share of non-background pixels in the middle fifth of a PNG screenshot.
-double centreInk(const std::string& png) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, png.c_str())) return -1;
-  image.format = PNG_FORMAT_RGB;
-  std::vector<unsigned char> rgb(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr)) return -1;
-  int ink = 0, all = 0;
-  for (unsigned y = image.height * 2 / 5; y < image.height * 3 / 5; ++y) {
-    for (unsigned x = image.width * 2 / 5; x < image.width * 3 / 5; ++x) {
-      const unsigned char* p = &rgb[3 * (y * image.width + x)];
-      ++all;
-      ink += std::abs(p[0] - 0xf4) + std::abs(p[1] - 0xf6) + std::abs(p[2] - 0xf9) > 24;
-    }
-  }
-  return static_cast<double>(ink) / all;
-}
 
 TEST(Viewer, OpensInChromiumWithTheCountsOfItsInputsAndNoError) {
   TempDir dir("viewer");
@@ -99,7 +52,7 @@ TEST(Viewer, OpensInChromiumWithTheCountsOfItsInputsAndNoError) {
                      dir.file("run.csv") + " --out " + dir.file("page.html")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
-  const Opened o = open(dir, dir.file("page.html"));
+  const Opened o = openPage(dir, dir.file("page.html"));
   ASSERT_TRUE(o.ready.is_object()) << "the page never said it had drawn; console:\n" << o.console;
   EXPECT_EQ(o.ready["obstacles"], 1);                                        // scn1: one box
   // Chosen path, samples, the solved benchmark runs, executed path.
@@ -134,7 +87,7 @@ TEST(Viewer, ARunLogOf60000RowsOpensInUnderTwoSeconds) {
                           dir.file("long.csv") + " --out " + dir.file("long.html")));
   const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const Opened o = open(dir, dir.file("long.html"));
+  const Opened o = openPage(dir, dir.file("long.html"));
   ASSERT_TRUE(o.ready.is_object()) << o.console;
   EXPECT_EQ(o.ready["runs"], 1);
   EXPECT_EQ(o.errors, "") << o.console;

@@ -171,6 +171,32 @@ TEST(MeshObstacle, BadFilesAndFieldsAreRefusedWithTheSceneFileTheLineAndTheReaso
             origin + ": line 4: obstacles[0].type: expected \"box\", \"sphere\", \"mesh\" or \"octomap\", got \"cone\"");
 }
 
+// Assimp aborts on this PLY (a vertex line with a fourth number shifts the face list; its
+// triangulation step then fails an assertion, found by fuzz/fuzz_mesh.cpp). It runs in a child
+// process, so the abort is an error for the file and this test goes on.
+TEST(MeshObstacle, AFileTheImporterStopsOnIsAnErrorNotTheEndOfTheProgram) {
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n0.1 0 0\n0 0.1 0 3\n0 1 2\n";
+  try {
+    (void)ompl_ddp::scene::readMeshBytes(ply, "ply", "bad.ply");
+    FAIL() << "read";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("bad.ply: assimp stopped on it (signal 6, Aborted): ai_assert failure", 0), 0u)
+        << e.what();
+  }
+  // The same file without the fourth number is read.
+  const std::string good = ply.substr(0, ply.find("0 0.1 0 3")) + "0 0.1 0\n3 0 1 2\n";
+  EXPECT_EQ(ompl_ddp::scene::readMeshBytes(good, "ply", "good.ply")->triangles.size(), 1u);
+  // An import that does not finish in time is given up and its process killed.
+  try {
+    (void)ompl_ddp::scene::readMeshBytes(good, "ply", "good.ply", 1e-6);
+    FAIL() << "read";
+  } catch (const SceneError& e) {
+    EXPECT_STREQ(e.what(), "good.ply: assimp did not finish reading it within 1e-06 s");
+  }
+}
+
 namespace {
 
 // An octomap whose occupied cells fill [lo, hi] (on the cell grid), written as .bt.

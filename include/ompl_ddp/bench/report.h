@@ -7,6 +7,7 @@
 
 #include "ompl_ddp/bench/studies.h"
 #include "ompl_ddp/bench/verdicts.h"
+#include "ompl_ddp/view/viewer.h"
 
 namespace ompl_ddp::bench {
 
@@ -30,6 +31,10 @@ struct ReportOptions {
   /// Skip the sampling and rebuild the document and figures from the data files of an
   /// earlier run in <out>/data.
   bool reuse_data{false};
+  /// Folder of three.js for the 3-D page of each scene's study cells,
+  /// <out>/figures/view_<scene>_studies.html (view/viewer.h). Empty, or a folder without
+  /// three.js, = no page.
+  std::string three_dir{view::kThreeDir};
   std::string command;  ///< the command line, quoted in the document
 };
 
@@ -37,11 +42,12 @@ struct ReportSummary {
   std::string document;  ///< path of RESULTS.md
   std::vector<std::string> scenes;
   std::vector<std::string> figures;  ///< PNG files found after plotting
+  std::vector<std::string> pages;    ///< 3-D pages written (none when three.js is missing)
   double seconds{0};
 };
 
 /// Runs the studies for each scene, writes <out>/data/<scene>_studies.json and _cells.csv,
-/// calls the plot command and writes <out>/RESULTS.md from scratch (plus the sections other
+/// calls the plot command, writes the 3-D page of each scene and writes <out>/RESULTS.md from scratch (plus the sections other
 /// tools left in <out>/sections/). Every file is written atomically.
 ReportSummary writeReport(const ReportOptions& options);
 

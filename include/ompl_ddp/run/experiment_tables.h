@@ -24,7 +24,7 @@ struct ExperimentFiles {
   std::string json;
   std::string csv;
   std::vector<std::string> figures;  ///< PNGs written (frames and, with a plot command, paths)
-  std::vector<std::string> pages;    ///< 3-D pages <out>/figures/view_<scene>.html (run/viewer.h)
+  std::vector<std::string> pages;    ///< 3-D pages <out>/figures/view_<scene>.html (view/viewer.h)
   std::string section;               ///< the markdown added to RESULTS.md
 };
 

@@ -118,14 +118,20 @@ Scene loadScene(const std::string& path);
 /// octomap file names are taken from its folder (the working directory for "<string>").
 Scene parseScene(const std::string& yaml_text, const std::string& origin = "<string>");
 
+/// How long a mesh file may take to import before it is given up (10^5 triangles take well under
+/// a second).
+inline constexpr double kMeshImportSeconds = 60.0;
 /// Reads a mesh file (anything assimp reads: STL, OBJ, PLY, DAE, ...) into world-frame triangles:
 /// scaled, then turned and moved by the pose; identical vertices joined, faces turned outward
-/// when the mesh is closed. Throws SceneError "<path>: <assimp's message>".
+/// when the mesh is closed. Throws SceneError "<path>: <assimp's message>". Assimp runs in a child
+/// process: when it stops on the file (a signal) or has not finished after `timeout_s` seconds,
+/// that is the SceneError, and this process goes on.
 std::shared_ptr<const TriangleMesh> readMeshFile(const std::string& path, const Eigen::Vector3d& position,
-                                                 const Eigen::Quaterniond& orientation, const Eigen::Vector3d& scale);
+                                                 const Eigen::Quaterniond& orientation, const Eigen::Vector3d& scale,
+                                                 double timeout_s = kMeshImportSeconds);
 /// Same from bytes in memory; `hint` is the file extension that names the format ("stl", "obj").
 std::shared_ptr<const TriangleMesh> readMeshBytes(const std::string& bytes, const std::string& hint,
-                                                  const std::string& origin);
+                                                  const std::string& origin, double timeout_s = kMeshImportSeconds);
 /// Reads an octomap file (.bt or .ot), shifted by `position`. Throws SceneError.
 std::shared_ptr<const OccupancyMap> readOctomapFile(const std::string& path, const Eigen::Vector3d& position);
 /// Writes the obstacles of a scene as an octomap (.bt) of cells of `resolution` metres over the

@@ -1,4 +1,4 @@
-#include "ompl_ddp/run/viewer.h"
+#include "ompl_ddp/view/viewer.h"
 
 #include <cmath>
 #include <filesystem>
@@ -7,12 +7,11 @@
 #include <stdexcept>
 
 #include "ompl_ddp/scene/scene_json.h"
-#include "ompl_ddp/sim/kinematics.h"
 #include "ompl_ddp/util/atomic_file.h"
 #include "ompl_ddp/util/json.h"
-#include "viewer/page.h"
+#include "page.h"
 
-namespace ompl_ddp::run {
+namespace ompl_ddp::view {
 
 namespace {
 
@@ -80,48 +79,6 @@ json plan(const std::string& label, const json& j) {
           {"samples", samples}};
 }
 
-// The rows of a `ddp run --log` CSV: time, joints, contact flag; every k-th row kept.
-json armFrames(const std::string& file, int max_frames) {
-  const std::string text = util::readFile(file);
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line) || line.rfind("t,q1,q2,q3,q4,q5,q6,q7,", 0) != 0) {
-    bad(file + ": not a `ddp run --log` file (its header starts \"t,q1,...,q7,\")");
-  }
-  std::vector<std::string> rows;
-  while (std::getline(in, line)) {
-    if (!line.empty()) rows.push_back(line);
-  }
-  if (rows.empty()) bad(file + ": no rows");
-  const std::size_t k = (rows.size() + static_cast<std::size_t>(max_frames) - 1) / static_cast<std::size_t>(max_frames);
-  json t = json::array(), arm = json::array();
-  for (std::size_t r = 0; r < rows.size(); r += k) {
-    std::istringstream cells(rows[r]);
-    std::string cell;
-    std::vector<double> v;
-    for (int c = 0; c < 8 && std::getline(cells, cell, ','); ++c) {
-      char* end = nullptr;
-      const double x = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || !std::isfinite(x)) bad(file + ": row " + std::to_string(r + 2) + ": column " + std::to_string(c + 1) + " is not a number");
-      v.push_back(x);
-    }
-    if (v.size() != 8) bad(file + ": row " + std::to_string(r + 2) + ": fewer than 8 columns");
-    sim::Vector7d q;
-    for (int i = 0; i < 7; ++i) q[i] = v[static_cast<std::size_t>(i + 1)];
-    const sim::PandaFrames f = sim::pandaFrames(q);
-    std::vector<float> points{0.f, 0.f, 0.f};
-    for (const auto& joint : f.joint) {
-      points.insert(points.end(), {float(joint.translation().x()), float(joint.translation().y()), float(joint.translation().z())});
-    }
-    for (const auto* frame : {&f.flange, &f.tcp}) {
-      points.insert(points.end(), {float(frame->translation().x()), float(frame->translation().y()), float(frame->translation().z())});
-    }
-    t.push_back(v[0]);
-    arm.push_back(points);
-  }
-  return {{"t", t}, {"arm", arm}, {"rows", rows.size()}, {"every", k}};
-}
-
 // The solved runs of a `ddp bench --paths` file, grouped by planner and query.
 json benchEntry(const std::string& label, const json& j) {
   if (!j.is_object() || !j.contains("runs") || !j["runs"].is_array()) bad(label + ": not a `ddp bench --paths` file (no \"runs\")");
@@ -139,7 +96,7 @@ json benchEntry(const std::string& label, const json& j) {
   return out;
 }
 
-json runEntry(const ViewerRun& r, int max_frames) {
+json runEntry(const ViewerRun& r) {
   const json& j = r.result;
   if (!j.is_object() || !j.contains("executed_path")) bad(r.label + ": not a `ddp run --json` result (no \"executed_path\")");
   json e = {{"label", r.label},
@@ -147,17 +104,31 @@ json runEntry(const ViewerRun& r, int max_frames) {
             {"reached", j.value("reached", false)},
             {"executed", path(j["executed_path"], r.label + ": executed_path")},
             {"contacts", j.contains("contact_points") ? j["contact_points"] : json::array()}};
-  if (!r.log_csv.empty()) e["frames"] = armFrames(r.log_csv, max_frames);
+  if (!r.frames.is_null()) e["frames"] = r.frames;
   return e;
+}
+
+json setEntry(const PathSet& s) {
+  if (s.valid.size() != s.paths.size()) bad(s.label + ": " + std::to_string(s.paths.size()) + " paths, " + std::to_string(s.valid.size()) + " validity flags");
+  const auto tenth_mm = [](double x) { return std::round(x * 1e4) / 1e4; };
+  json paths = json::array();
+  for (std::size_t i = 0; i < s.paths.size(); ++i) {
+    json points = json::array();
+    for (const auto& pose : s.paths[i]) {
+      points.push_back({tenth_mm(pose.position.x()), tenth_mm(pose.position.y()), tenth_mm(pose.position.z())});
+    }
+    paths.push_back({{"valid", static_cast<bool>(s.valid[i])}, {"path", path(points, s.label + ": path " + std::to_string(i))}});
+  }
+  return {{"label", s.label}, {"shown", s.shown}, {"paths", paths}};
 }
 
 }  // namespace
 
 json viewerData(const ViewerContent& c) {
-  if (c.max_frames < 2) bad("max_frames must be >= 2");
-  json plans = json::array(), runs = json::array();
+  json plans = json::array(), runs = json::array(), sets = json::array();
   for (const auto& [label, j] : c.plans) plans.push_back(plan(label, j));
-  for (const auto& r : c.runs) runs.push_back(runEntry(r, c.max_frames));
+  for (const auto& r : c.runs) runs.push_back(runEntry(r));
+  for (const auto& s : c.sets) sets.push_back(setEntry(s));
   json benches = json::array();
   for (const auto& [label, j] : c.benches) {
     for (auto& g : benchEntry(label, j)) benches.push_back(g);
@@ -167,6 +138,7 @@ json viewerData(const ViewerContent& c) {
                      {"obstacles", obstacles(c.scene)}}},
           {"plans", plans},
           {"bench", benches},
+          {"sets", sets},
           {"runs", runs}};
 }
 
@@ -175,9 +147,15 @@ ViewerCounts viewerCounts(const json& data) {
   n.obstacles = static_cast<int>(data.at("scene").at("obstacles").size());
   for (const auto& p : data.at("plans")) n.paths += 1 + static_cast<int>(p.at("samples").size());
   for (const auto& b : data.at("bench")) n.paths += static_cast<int>(b.at("paths").size());
+  for (const auto& s : data.at("sets")) n.paths += static_cast<int>(s.at("paths").size());
   n.runs = static_cast<int>(data.at("runs").size());
   n.paths += n.runs;
   return n;
+}
+
+bool haveThree(const std::string& three_dir) {
+  const std::filesystem::path dir(three_dir);
+  return std::filesystem::exists(dir / "three.min.js") && std::filesystem::exists(dir / "examples/js/controls/OrbitControls.js");
 }
 
 void writeViewer(const std::string& file, const json& data, const std::string& three_dir) {
@@ -189,7 +167,7 @@ void writeViewer(const std::string& file, const json& data, const std::string& t
   // "</" inside the inlined JSON would end the script element early.
   std::string text = data.dump();
   for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 2)) text.replace(at, 2, "<\\/");
-  std::string page = viewer::kPage;
+  std::string page = page::kPage;
   const auto put = [&page](const std::string& mark, const std::string& value) {
     const std::size_t at = page.find(mark);
     if (at == std::string::npos) bad("viewer page template lacks " + mark);
@@ -202,4 +180,4 @@ void writeViewer(const std::string& file, const json& data, const std::string& t
   util::writeFileAtomically(file, page);
 }
 
-}  // namespace ompl_ddp::run
+}  // namespace ompl_ddp::view

@@ -1,10 +1,10 @@
-// The viewer page: HTML, CSS and the script that draws the data (run/viewer.h). writeViewer
+// The viewer page: HTML, CSS and the script that draws the data (view/viewer.h). writeViewer
 // replaces @@TITLE@@, @@THREE@@ (three.min.js), @@ORBIT@@ (OrbitControls.js) and @@DATA@@ (the
 // JSON of viewerData). Classic scripts, not modules: browsers load modules from file:// only
 // through a server.
 #pragma once
 
-namespace ompl_ddp::run::viewer {
+namespace ompl_ddp::view::page {
 
 constexpr const char* kPage = R"PAGE(<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>@@TITLE@@</title>
@@ -164,6 +164,13 @@ window.addEventListener('error', function (e) {
     b.paths.forEach(function (p) { g.add(line(p, colour, 0.9)); frames(p, g); ++paths; });
   });
 
+  if (data.sets.length) heading('ddp report (sampled paths of its cells)');
+  data.sets.forEach(function (s) {
+    var valid = s.paths.filter(function (p) { return p.valid; }).length;
+    var g = group(s.label + ' (' + valid + '/' + s.paths.length + ' valid)', 0x2ca02c, s.shown);
+    s.paths.forEach(function (p) { g.add(line(p.path, p.valid ? 0x2ca02c : 0xd62728, 0.55)); ++paths; });
+  });
+
   if (data.runs.length) heading('ddp run');
   var arms = [], longest = null;
   data.runs.forEach(function (r) {
@@ -237,4 +244,4 @@ window.addEventListener('error', function (e) {
 </body></html>
 )PAGE";
 
-}  // namespace ompl_ddp::run::viewer
+}  // namespace ompl_ddp::view::page
