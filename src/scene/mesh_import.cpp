@@ -49,7 +49,7 @@ private:
 };
 
 void append(std::string& out, const void* data, std::size_t size) {
-  out.append(static_cast<const char*>(data), size);
+  if (size > 0) out.append(static_cast<const char*>(data), size);  // an empty vector's data() may be null
 }
 
 // The reply: 'E' and assimp's message, or 'M', the number of meshes and, per mesh, its vertex
@@ -102,6 +102,7 @@ std::vector<ImportedMesh> decode(const std::string& reply, const std::string& or
   std::size_t at = 1;
   const auto take = [&](void* to, std::size_t size) {
     if (reply.size() - at < size) throw cut();
+    if (size == 0) return;  // an empty vector's data() may be null
     std::memcpy(to, reply.data() + at, size);
     at += size;
   };
@@ -159,6 +160,9 @@ std::vector<ImportedMesh> importIsolated(const std::function<const aiScene*(Assi
     // Only this thread lives on in the child; it imports, replies and leaves without running
     // the parent's exit handlers (or its buffered output) a second time.
     if (said.get() >= 0) ::dup2(said.get(), STDERR_FILENO);
+    // A crash of assimp ends the child by its signal, not in a handler the parent installed
+    // (a fuzzer's or a crash reporter's would treat it as the parent's own crash).
+    for (const int s : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(s, SIG_DFL);
     std::string reply;
     try {
       Assimp::Importer importer;

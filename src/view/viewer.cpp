@@ -1,5 +1,6 @@
 #include "ompl_ddp/view/viewer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -96,13 +97,27 @@ json benchEntry(const std::string& label, const json& j) {
   return out;
 }
 
+// Every k-th pose and the last, k = ceil(n / kMaxExecutedPoints), rounded to 0.1 mm (and 1e-4 in
+// the quaternion): the simulator records the executed path every few milliseconds.
+json thinned(const json& p) {
+  const std::size_t n = p.size(), k = (n + kMaxExecutedPoints - 1) / kMaxExecutedPoints;
+  json out = json::array();
+  for (std::size_t i = 0;; i += k) {
+    const std::size_t at = std::min(i, n - 1);
+    json pose = json::array();
+    for (const auto& v : p[at]) pose.push_back(std::round(v.get<double>() * 1e4) / 1e4);
+    out.push_back(pose);
+    if (at == n - 1) return out;
+  }
+}
+
 json runEntry(const ViewerRun& r) {
   const json& j = r.result;
   if (!j.is_object() || !j.contains("executed_path")) bad(r.label + ": not a `ddp run --json` result (no \"executed_path\")");
   json e = {{"label", r.label},
             {"planner", j.value("planner", "")},
             {"reached", j.value("reached", false)},
-            {"executed", path(j["executed_path"], r.label + ": executed_path")},
+            {"executed", thinned(path(j["executed_path"], r.label + ": executed_path"))},
             {"contacts", j.contains("contact_points") ? j["contact_points"] : json::array()}};
   if (!r.frames.is_null()) e["frames"] = r.frames;
   return e;

@@ -14,6 +14,7 @@
 #include "../support/run.h"
 #include "../support/tiny_model.h"
 #include "ompl_ddp/util/atomic_file.h"
+#include "ompl_ddp/view/viewer.h"
 
 namespace {
 
@@ -122,3 +123,20 @@ TEST(Viewer, BadInputFilesAreRefusedNamingTheFlagAndTheFile) {
 }
 
 }  // namespace
+
+// The simulator records the executed path every few milliseconds: the page keeps at most
+// view::kMaxExecutedPoints of its poses, the first and the last among them.
+TEST(Viewer, ALongExecutedPathIsThinnedKeepingItsEnds) {
+  nlohmann::json result = {{"planner", "RRT"}, {"reached", true}, {"executed_path", nlohmann::json::array()}};
+  for (int i = 0; i <= 6000; ++i) result["executed_path"].push_back({0.3 + 1e-5 * i, -0.2, 0.4123456});
+  ompl_ddp::view::ViewerContent c;
+  c.scene = ompl_ddp::scene::loadScene(sourcePath("config/scenes/scn1.yaml"));
+  c.runs.push_back({"run", result, nullptr});
+  const auto data = ompl_ddp::view::viewerData(c);
+  const auto& drawn = data["runs"][0]["executed"];
+  EXPECT_EQ(drawn.size(), 547u);  // every 11th of 6001 poses, and the last
+  EXPECT_LE(drawn.size(), ompl_ddp::view::kMaxExecutedPoints);
+  EXPECT_EQ(drawn.front(), nlohmann::json({0.3, -0.2, 0.4123}));
+  EXPECT_EQ(drawn.back(), nlohmann::json({0.36, -0.2, 0.4123}));
+  EXPECT_EQ(drawn[1][0].get<double>(), 0.3001);
+}

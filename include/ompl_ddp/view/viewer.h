@@ -7,6 +7,7 @@
 // path. `ddp view` (tools), `ddp report` (bench) and `ddp experiment` (run) write it.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,9 @@ struct ViewerCounts {
   int runs{0};
 };
 ViewerCounts viewerCounts(const nlohmann::json& data);
+
+/// A run's executed path is drawn from at most this many of its poses (every k-th and the last).
+inline constexpr std::size_t kMaxExecutedPoints = 600;
 
 /// Debian's libjs-three.
 inline constexpr const char* kThreeDir = "/usr/share/javascript/three";
