@@ -15,7 +15,9 @@ planner_configs:
     steps: 12                           # denoising steps, strided over the model's K
     harmonize: 3                        # extra noise-and-denoise passes of each step (RePaint)
     eta: 1.0                            # strided-step noise: 1 DDPM-like, 0 DDIM
-    guidance_scale: 1.2                 # classifier-free guidance weight w (the paper's)
+    guidance_scale: 3.0                 # classifier-free guidance weight w, upper half of the chain
+    late_guidance_scale: 1.2            # w below guidance_switch (the paper's)
+    guidance_switch: 0.5                # fraction of the chain; 0 = guidance_scale throughout
     return_condition: default           # scaled return c; default = dense -0.01, sparse 0
     start_repeats: 5
     goal_repeats: 5
@@ -23,6 +25,7 @@ planner_configs:
     cost_weight_collision: 0.03
     collision_margin: 0.03
     retime: 0                           # 1: free states spread evenly along the sampled path
+    prefer_short: 1                     # best-of-n: the shortest valid path (0: highest dense return)
     seed: 1
     max_batches: 0                      # 0 = until solved or out of time
   DDPSparse:

@@ -208,7 +208,8 @@ std::string sectionMarkdown(const ExperimentResult& r, const std::vector<std::st
   md += "Command (" + util::formatDuration(r.seconds) + " on this 2-core machine):\n\n```\n" + o.command + "\n```\n\n";
   md += "Settings: diffusion planners h = " + std::to_string(so.horizon) + ", n = " + std::to_string(so.samples) +
         " (best of n), " + std::to_string(so.steps) + " denoising steps with " + std::to_string(so.harmonize) +
-        " harmonizing pass(es) each, w = " + util::format("%g", so.guidance_scale) + (so.retime ? ", re-timed" : ", no re-timing") +
+        " harmonizing pass(es) each, " + sampling::guidanceText(so) +
+        (so.prefer_short ? ", the shortest valid of n" : ", the valid of highest return of n") + (so.retime ? ", re-timed" : ", no re-timing") +
         (o.planner.min_horizon > 0 ? ", horizon shrinking with the distance left down to " + std::to_string(o.planner.min_horizon) : "") +
         "; classic planners (OMPL, position space, FCL validity checker) " + util::format("%g", o.planner.classic_time_s) +
         " s per plan (RRT* optimises path length for all of it, the others stop at their first solution" +

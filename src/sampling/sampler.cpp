@@ -114,6 +114,11 @@ void validate(const SamplerOptions& o) {
   }
 }
 
+std::string guidanceText(const SamplerOptions& o) {
+  if (o.guidance_switch <= 0 || o.late_guidance_scale == o.guidance_scale) return util::format("w = %g", o.guidance_scale);
+  return util::format("w = %g above %g of the chain, then %g", o.guidance_scale, o.guidance_switch, o.late_guidance_scale);
+}
+
 ModelSet ModelSet::loadDirectory(const std::string& dir, const scene::Scene& scene, const std::string& device) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir)) throw model::CheckpointError(dir + ": model directory does not exist");
@@ -224,7 +229,7 @@ PathMetrics scorePath(geometry::Path& path, const geometry::Pose& start, const g
 }
 
 // Best-of-n (Diffuser's sort_by_values): a valid path first, then the highest dense return.
-int selectBest(const std::vector<PathMetrics>& metrics) {
+int selectBest(const std::vector<PathMetrics>& metrics, bool prefer_short) {
   int best = -1;
   for (int b = 0; b < static_cast<int>(metrics.size()); ++b) {
     const auto& mb = metrics[static_cast<std::size_t>(b)];
@@ -233,7 +238,8 @@ int selectBest(const std::vector<PathMetrics>& metrics) {
       continue;
     }
     const auto& cur = metrics[static_cast<std::size_t>(best)];
-    if ((mb.valid && !cur.valid) || (mb.valid == cur.valid && mb.dense_return > cur.dense_return)) best = b;
+    const bool better = prefer_short ? mb.length < cur.length : mb.dense_return > cur.dense_return;
+    if ((mb.valid && !cur.valid) || (mb.valid == cur.valid && better)) best = b;
   }
   return best;
 }
@@ -289,7 +295,8 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
     // again, `harmonize` more times, so the free states settle against the pinned ones.
     const int repeats = k_prev >= 0 ? o.harmonize : 0;
     for (int r = 0; r <= repeats; ++r) {
-      const torch::Tensor prediction = guidedPrediction(net, device, x, cond.mask, k, c, o.guidance_scale, cfg);
+      const double w = k < o.guidance_switch * (sch.steps() - 1) ? o.late_guidance_scale : o.guidance_scale;
+      const torch::Tensor prediction = guidedPrediction(net, device, x, cond.mask, k, c, w, cfg);
       double sigma = 0;
       torch::Tensor mean = reverseMean(sch, info.train.prediction, x, prediction, k, k_prev, o.eta, sigma);
       if (guided) mean = costGuidanceStep(mean, info.normalizer, goal, weights, *world_, static_cast<double>(k - k_prev));
@@ -306,7 +313,7 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
 
   result.paths = decodePaths(x, info.normalizer, start, goal, o.start_repeats, o.goal_repeats);
   for (auto& path : result.paths) result.metrics.push_back(scorePath(path, start, goal, *world_, o));
-  result.best = selectBest(result.metrics);
+  result.best = selectBest(result.metrics, o.prefer_short);
   result.total_ms = elapsedMs(t_start);
   return result;
 }

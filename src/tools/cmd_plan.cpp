@@ -22,7 +22,12 @@ void SamplerFlags::add(CLI::App& cmd, bool with_strategy) {
   cmd.add_option("--samples", options.samples, "n paths sampled in one batch; the best is kept")->capture_default_str();
   cmd.add_option("--steps", options.steps, "Denoising steps (the model's K runs the full DDPM)")->capture_default_str();
   cmd.add_option("--eta", options.eta, "Strided-step noise: 1 DDPM-like, 0 deterministic DDIM")->capture_default_str();
-  cmd.add_option("--guidance-scale", options.guidance_scale, "Classifier-free guidance weight w")->capture_default_str();
+  cmd.add_option("--guidance-scale", options.guidance_scale, "Classifier-free guidance weight w (upper part of the chain)")
+      ->capture_default_str();
+  cmd.add_option("--late-guidance-scale", options.late_guidance_scale, "w below --guidance-switch")->capture_default_str();
+  cmd.add_option("--guidance-switch", options.guidance_switch,
+                 "Fraction of the chain below which --late-guidance-scale applies (0: --guidance-scale throughout)")
+      ->capture_default_str();
   cmd.add_option("--return-condition", return_condition, "Scaled return c (default: dense -0.01, sparse 0)");
   cmd.add_option("--start-repeats", options.start_repeats, "States pinned to the start")->capture_default_str();
   cmd.add_option("--goal-repeats", options.goal_repeats, "States pinned to the goal")->capture_default_str();
@@ -31,6 +36,8 @@ void SamplerFlags::add(CLI::App& cmd, bool with_strategy) {
   cmd.add_option("--collision-margin", options.collision_margin, "Clearance (m) below which the collision cost acts")->capture_default_str();
   cmd.add_flag("--retime,!--no-retime", options.retime,
                "Spread the free states evenly along the sampled path (default: the model's own timing)");
+  cmd.add_flag("--prefer-short,!--no-prefer-short", options.prefer_short,
+               "Best-of-n: the shortest valid path (default: the highest dense return)");
   cmd.add_option("--harmonize", options.harmonize, "Extra noise-and-denoise passes of each step (RePaint)")
       ->capture_default_str();
   cmd.add_option("--start-noise", options.start_noise,
@@ -166,11 +173,12 @@ void addEval(CLI::App& app) {
         ++reference_count;
       }
     }
-    std::printf("scene %s, %d crossing queries (seed %llu%s), horizon %d, n = %d, %d denoising steps, eta %g, w %g, seed %llu, "
+    std::printf("scene %s, %d crossing queries (seed %llu%s), horizon %d, n = %d (%s), %d denoising steps, eta %g, %s, seed %llu, "
                 "re-timing %s\nshortest collision-free length (grid search + shortcutting): mean %.3f m over %d queries\n\n%s",
                 scene.name.c_str(), opt->queries, static_cast<unsigned long long>(opt->query_seed),
-                opt->same_orientation ? "" : ", every second with random orientations", so.horizon, so.samples, so.steps, so.eta,
-                so.guidance_scale, static_cast<unsigned long long>(so.seed), so.retime ? "on" : "off",
+                opt->same_orientation ? "" : ", every second with random orientations", so.horizon, so.samples,
+                so.prefer_short ? "the shortest valid" : "the valid of highest return", so.steps, so.eta,
+                sampling::guidanceText(so).c_str(), static_cast<unsigned long long>(so.seed), so.retime ? "on" : "off",
                 reference_count > 0 ? reference_sum / reference_count : 0.0, reference_count, sampling::formatEvalTable(rows).c_str());
   });
 }

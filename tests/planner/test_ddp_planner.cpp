@@ -425,7 +425,10 @@ TEST(DdpPlanner, TheExampleParameterFileConfiguresEveryPlannerItNames) {
   EXPECT_EQ(ddp.getStrategy(), "cfg-dense");  // as config/ompl_planning.yaml says
   EXPECT_EQ(ddp.getHorizon(), 128);
   EXPECT_EQ(ddp.getSeed(), 1u);
-  EXPECT_DOUBLE_EQ(ddp.getGuidanceScale(), 1.2);
+  EXPECT_DOUBLE_EQ(ddp.getGuidanceScale(), 3.0);
+  EXPECT_DOUBLE_EQ(ddp.getSamplerOptions().late_guidance_scale, 1.2);
+  EXPECT_DOUBLE_EQ(ddp.getSamplerOptions().guidance_switch, 0.5);
+  EXPECT_TRUE(ddp.getSamplerOptions().prefer_short);
   EXPECT_EQ(ddp.getSamplerOptions().harmonize, 3);
   EXPECT_FALSE(ddp.getRetime());
   EXPECT_FALSE(ddp.getSamplerOptions().return_condition.has_value());

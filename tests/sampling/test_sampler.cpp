@@ -124,6 +124,7 @@ TEST(Sampler, WithoutGuidanceTheConditionHasNoEffect) {
   auto& f = fixture();
   auto o = smallOptions(sampling::Strategy::CfgDense);
   o.guidance_scale = 0.0;
+  o.guidance_switch = 0.0;  // w = 0 throughout
   o.return_condition = -0.9;
   const auto a = f.sampler.sample(f.start, f.goal, o);
   o.return_condition = 0.0;
@@ -134,10 +135,40 @@ TEST(Sampler, WithoutGuidanceTheConditionHasNoEffect) {
   EXPECT_NE(b.paths[0][8].position, c.paths[0][8].position);
 }
 
+// The late weight applies to the steps below the switch only: with the switch at 0 no step is
+// late, with the late weight equal to the early one nothing changes, and otherwise the paths
+// differ from both constant weights.
+TEST(Sampler, TheLateGuidanceScaleActsBelowTheSwitchOnly) {
+  auto& f = fixture();
+  const auto positions = [&](double w, double late, double at) {
+    auto o = smallOptions(sampling::Strategy::CfgDense);
+    o.guidance_scale = w;
+    o.late_guidance_scale = late;
+    o.guidance_switch = at;
+    std::vector<Eigen::Vector3d> out;
+    for (const auto& path : f.sampler.sample(f.start, f.goal, o).paths) {
+      for (const auto& pose : path) out.push_back(pose.position);
+    }
+    return out;
+  };
+  const auto strong = positions(3.0, 3.0, 0.5), weak = positions(1.2, 1.2, 0.5);
+  EXPECT_EQ(positions(3.0, 1.2, 0.0), strong);
+  EXPECT_EQ(positions(1.2, 7.0, 0.0), weak);
+  const auto both = positions(3.0, 1.2, 0.5);
+  EXPECT_NE(both, strong);
+  EXPECT_NE(both, weak);
+  EXPECT_NE(positions(3.0, 1.2, 0.3), both);  // the switch moved past strided steps
+  auto o = smallOptions(sampling::Strategy::CfgDense);
+  EXPECT_EQ(sampling::guidanceText(o), "w = 3 above 0.5 of the chain, then 1.2");
+  o.guidance_switch = 0;
+  EXPECT_EQ(sampling::guidanceText(o), "w = 3");
+}
+
 TEST(Sampler, BestOfNPrefersValidThenDenseReturn) {
   auto& f = fixture();
   auto o = smallOptions(sampling::Strategy::CfgDense);
   o.samples = 6;
+  o.prefer_short = false;
   const auto r = f.sampler.sample(f.start, f.goal, o);
   const auto& best = r.metrics[static_cast<std::size_t>(r.best)];
   for (const auto& m : r.metrics) {
@@ -148,6 +179,29 @@ TEST(Sampler, BestOfNPrefersValidThenDenseReturn) {
       EXPECT_LE(m.dense_return, best.dense_return + 1e-12);
     }
   }
+}
+
+TEST(Sampler, PreferShortChoosesTheShortestOfTheValidPaths) {
+  auto& f = fixture();
+  auto o = smallOptions(sampling::Strategy::CfgDense);
+  o.samples = 6;
+  o.prefer_short = false;
+  const auto by_return = f.sampler.sample(f.start, f.goal, o);
+  o.prefer_short = true;
+  const auto r = f.sampler.sample(f.start, f.goal, o);
+  const auto& best = r.metrics[static_cast<std::size_t>(r.best)];
+  for (const auto& m : r.metrics) {
+    if (m.valid && !best.valid) {
+      ADD_FAILURE() << "an invalid path was chosen over a valid one";
+    }
+    if (m.valid == best.valid) {
+      EXPECT_GE(m.length, best.length);
+    }
+  }
+  // The same paths (selection only), and here another choice than by the dense return.
+  ASSERT_EQ(r.paths.size(), by_return.paths.size());
+  EXPECT_EQ(r.paths[0][8].position, by_return.paths[0][8].position);
+  EXPECT_NE(r.best, by_return.best);
 }
 
 TEST(Sampler, RetimingSpreadsTheFreeStatesEvenlyAlongTheSampledPath) {

@@ -46,8 +46,14 @@ struct SamplerOptions {
   int steps{12};
   /// Strided-update noise: 1 = DDPM posterior variance (ancestral), 0 = deterministic DDIM.
   double eta{1.0};
-  /// w in out(0) + w (out(c) - out(0)): the paper's 1.2. How it was chosen: models/README.md.
-  double guidance_scale{1.2};
+  /// w in out(0) + w (out(c) - out(0)) for the steps of the upper part of the chain (k >=
+  /// guidance_switch (K - 1)), where the path's route forms; late_guidance_scale below, where
+  /// its details settle (guidance in an interval, Kynkaanniemi et al. 2024). The defaults, 3
+  /// then the paper's 1.2, were chosen on validation queries: models/README.md. guidance_switch
+  /// = 0 gives one weight, guidance_scale, throughout.
+  double guidance_scale{3.0};
+  double late_guidance_scale{1.2};
+  double guidance_switch{0.5};  ///< fraction of the chain, in [0, 1]
   /// Scaled return c (see scene/reward.h); unset = the model's default: dense -0.01, sparse 0.
   std::optional<double> return_condition;
   /// First states pinned to the start (five, as for the goal: docs/RESULTS.md, "goal repeats").
@@ -65,6 +71,10 @@ struct SamplerOptions {
   /// uneven timing is removed. A valid path whose re-timed version collides (a new segment cuts
   /// a corner) keeps the model's timing. Off by default: the models' own timing is reported.
   bool retime{false};
+  /// Best-of-n: among the valid paths (or, without one, among all) the shortest; false = the
+  /// one of the highest dense return (Diffuser's choice, which prefers clearance and so longer
+  /// paths). Chosen on validation queries: models/README.md.
+  bool prefer_short{true};
   /// Where the reverse process starts, as a fraction of the chain: 1 starts from pure noise at
   /// step K - 1; s < 1 starts at step round(s (K - 1)) from the straight segment from start to
   /// goal (the pinned states in place, the free ones evenly spaced) noised to that step
@@ -79,11 +89,14 @@ struct SamplerOptions {
 
 /// Throws std::invalid_argument naming the option and value for anything unusable.
 void validate(const SamplerOptions& options);
+/// The guidance weights in words for tables and reports: "w = 1.2", or "w = 3 above 0.5 of the
+/// chain, then 1.2".
+std::string guidanceText(const SamplerOptions& options);
 
 struct SampleResult {
   std::vector<geometry::Path> paths;  ///< n paths of T + 1 states, unit quaternions
   std::vector<PathMetrics> metrics;
-  int best{-1};               ///< valid first, then the highest dense return
+  int best{-1};               ///< valid first, then the highest dense return (or the shortest: prefer_short)
   double denoise_ms{0};       ///< time in the reverse process
   double total_ms{0};         ///< including selection
   int steps_done{0};
