@@ -164,44 +164,31 @@ TEST(Sampler, TheLateGuidanceScaleActsBelowTheSwitchOnly) {
   EXPECT_EQ(sampling::guidanceText(o), "w = 3");
 }
 
-TEST(Sampler, BestOfNPrefersValidThenDenseReturn) {
+// Best of n: a valid path over an invalid one, then among paths of the same validity the highest
+// dense return, or with prefer_short the shortest. The same paths either way (selection only).
+TEST(Sampler, BestOfNPrefersValidThenDenseReturnOrTheShortest) {
   auto& f = fixture();
   auto o = smallOptions(sampling::Strategy::CfgDense);
   o.samples = 6;
-  o.prefer_short = false;
-  const auto r = f.sampler.sample(f.start, f.goal, o);
-  const auto& best = r.metrics[static_cast<std::size_t>(r.best)];
-  for (const auto& m : r.metrics) {
-    if (m.valid && !best.valid) {
-      ADD_FAILURE() << "an invalid path was chosen over a valid one";
+  const auto choose = [&](bool prefer_short, const auto& key) {
+    o.prefer_short = prefer_short;
+    const auto r = f.sampler.sample(f.start, f.goal, o);
+    const auto& best = r.metrics[static_cast<std::size_t>(r.best)];
+    for (const auto& m : r.metrics) {
+      if (m.valid && !best.valid) {
+        ADD_FAILURE() << "an invalid path was chosen over a valid one";
+      }
+      if (m.valid == best.valid) {
+        EXPECT_LE(key(m), key(best) + 1e-12);
+      }
     }
-    if (m.valid == best.valid) {
-      EXPECT_LE(m.dense_return, best.dense_return + 1e-12);
-    }
-  }
-}
-
-TEST(Sampler, PreferShortChoosesTheShortestOfTheValidPaths) {
-  auto& f = fixture();
-  auto o = smallOptions(sampling::Strategy::CfgDense);
-  o.samples = 6;
-  o.prefer_short = false;
-  const auto by_return = f.sampler.sample(f.start, f.goal, o);
-  o.prefer_short = true;
-  const auto r = f.sampler.sample(f.start, f.goal, o);
-  const auto& best = r.metrics[static_cast<std::size_t>(r.best)];
-  for (const auto& m : r.metrics) {
-    if (m.valid && !best.valid) {
-      ADD_FAILURE() << "an invalid path was chosen over a valid one";
-    }
-    if (m.valid == best.valid) {
-      EXPECT_GE(m.length, best.length);
-    }
-  }
-  // The same paths (selection only), and here another choice than by the dense return.
-  ASSERT_EQ(r.paths.size(), by_return.paths.size());
-  EXPECT_EQ(r.paths[0][8].position, by_return.paths[0][8].position);
-  EXPECT_NE(r.best, by_return.best);
+    return r;
+  };
+  const auto by_return = choose(false, [](const sampling::PathMetrics& m) { return m.dense_return; });
+  const auto by_length = choose(true, [](const sampling::PathMetrics& m) { return -m.length; });
+  ASSERT_EQ(by_length.paths.size(), by_return.paths.size());
+  EXPECT_EQ(by_length.paths[0][8].position, by_return.paths[0][8].position);
+  EXPECT_NE(by_length.best, by_return.best);  // here the two choices differ
 }
 
 TEST(Sampler, RetimingSpreadsTheFreeStatesEvenlyAlongTheSampledPath) {
