@@ -38,6 +38,7 @@ nlohmann::json infoToJson(const ModelInfo& i) {
                 {"loss_weighting", toString(i.train.loss_weighting)}, {"min_snr_gamma", i.train.min_snr_gamma},
                 {"cosine_lr", i.train.cosine_lr},             {"max_free_pause", i.train.max_free_pause},
                 {"max_free_pause_start", i.train.max_free_pause_start},
+                {"part_prob", i.train.part_prob},             {"min_part", i.train.min_part},
                 {"sparse_margin", i.train.sparse_margin},
                 {"seed", i.train.seed}};
   j["schedule"] = "cosine";
@@ -87,6 +88,8 @@ ModelInfo infoFromJson(const nlohmann::json& j) {
   i.train.cosine_lr = t.value("cosine_lr", false);
   i.train.max_free_pause = t.value("max_free_pause", 0);
   i.train.max_free_pause_start = t.value("max_free_pause_start", 0);
+  i.train.part_prob = t.value("part_prob", 0.0);  // absent in checkpoints written before the option
+  i.train.min_part = t.value("min_part", 0.2);
   i.train.sparse_margin = t.value("sparse_margin", 0.0);
   i.orientation = orientationModeFromString(j.value("orientation", "model"));
   const auto off = j.at("normalizer").at("offset").get<std::vector<double>>();

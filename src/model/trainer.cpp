@@ -101,7 +101,8 @@ TrainingData prepareTrainingData(const data::Dataset& ds, const Normalizer& norm
 // Paths of the batch, some with a pause at one end or both. The line runs from state a (the
 // last start state: s - 1 with a start pause, else 0) to state e (the first goal state: L - g - p
 // with a goal pause of g known and p free states, else L - 1): source state index along the
-// stored line u(t) = (t - a) (L - 1) / (e - a), clamped to [0, L - 1]. States between stored ones are interpolated
+// stored line u(t) = (from + clamp((t - a) / (e - a), 0, 1) (to - from)) (L - 1), where [from, to]
+// is the part of the line taken (all of it: [0, 1]). States between stored ones are interpolated
 // (positions exactly, quaternions by normalised lerp of neighbours a few degrees apart), and so
 // are the rewards (dense linearly, sparse by the worse neighbour), from which the condition
 // (the scaled discounted return of the paused path) is recomputed.
@@ -109,7 +110,9 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const Traini
                                                                   const torch::Tensor& start_pause,
                                                                   const torch::Tensor& goal_pause, const torch::Tensor& s,
                                                                   const torch::Tensor& g, const torch::Tensor& free_pause,
-                                                                  const torch::Tensor& free_pause_start) {
+                                                                  const torch::Tensor& free_pause_start,
+                                                                  const torch::Tensor& part_from,
+                                                                  const torch::Tensor& part_to) {
   const std::int64_t B = idx.size(0);
   const std::int64_t L = td.x0.size(2);
   const torch::Tensor x0 = td.x0.index_select(0, idx);
@@ -120,7 +123,9 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const Traini
   const torch::Tensor first = torch::where(start_pause, s - 1 + q, torch::zeros_like(s)).to(torch::kFloat32);
   const torch::Tensor p = free_pause.defined() ? free_pause : torch::zeros_like(g);
   const torch::Tensor end = torch::where(goal_pause, L - g - p, torch::full_like(g, L - 1)).to(torch::kFloat32);
-  const torch::Tensor u = ((t - first) * last / (end - first)).clamp(0.0, last);
+  const torch::Tensor from = part_from.defined() ? part_from.to(torch::kFloat32) : torch::zeros({B, 1});
+  const torch::Tensor to = part_to.defined() ? part_to.to(torch::kFloat32) : torch::ones({B, 1});
+  const torch::Tensor u = ((from + ((t - first) / (end - first)).clamp(0.0, 1.0) * (to - from)) * last).clamp(0.0, last);
   const torch::Tensor i0 = u.floor().to(torch::kLong).clamp(0, L - 1);
   const torch::Tensor i1 = (i0 + 1).clamp_max(L - 1);
   const torch::Tensor f = u - i0.to(torch::kFloat32);
@@ -190,6 +195,8 @@ void checkOptions(const TrainOptions& o) {
   if (o.train.pause_both < 0 || o.train.pause_both > 1) bad("--pause-both must be in [0, 1]");
   if (o.train.max_free_pause < 0) bad("--free-pause must be >= 0");
   if (o.train.max_free_pause_start < 0) bad("--free-pause-start must be >= 0");
+  if (!(o.train.part_prob >= 0) || o.train.part_prob > 1) bad("--part-prob must be in [0, 1], got " + util::format("%g", o.train.part_prob));
+  if (!(o.train.min_part > 0) || o.train.min_part > 1) bad("--min-part must be in (0, 1], got " + util::format("%g", o.train.min_part));
   if (!(o.train.sparse_margin >= 0) || o.train.sparse_margin > 0.1) {
     bad("--sparse-margin must be in [0, 0.1] m, got " + util::format("%g", o.train.sparse_margin));
   }
@@ -365,8 +372,18 @@ TrainReport train(const TrainOptions& o) {
         info.train.max_free_pause_start > 0
             ? torch::randint(0, info.train.max_free_pause_start + 1, {B, 1}, gen, torch::kLong)
             : torch::zeros({B, 1}, torch::kLong);
-    const auto [x0, cond, known] =
-        pausedBatch(td, idx, use & (at_start | both), use & (~at_start | both), s, g, free_pause, free_pause_start);
+    // Drawn only when used, as above: a fraction of the paths are a random part of their line
+    // (at least min_part of it), a shorter line at a slower pace.
+    torch::Tensor part_from, part_to;
+    if (info.train.part_prob > 0) {
+      const torch::Tensor cut = torch::rand({B, 1}, gen) < info.train.part_prob;
+      const torch::Tensor span = torch::where(cut, info.train.min_part + (1.0 - info.train.min_part) * torch::rand({B, 1}, gen),
+                                              torch::ones({B, 1}));
+      part_from = torch::rand({B, 1}, gen) * (1.0 - span);
+      part_to = part_from + span;
+    }
+    const auto [x0, cond, known] = pausedBatch(td, idx, use & (at_start | both), use & (~at_start | both), s, g, free_pause,
+                                               free_pause_start, part_from, part_to);
     const torch::Tensor mask = known.to(torch::kFloat32);
 
     const torch::Tensor a = sqrt_ab.index_select(0, k).view({B, 1, 1});

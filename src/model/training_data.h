@@ -29,12 +29,16 @@ TrainingData prepareTrainingData(const data::Dataset& ds, const Normalizer& norm
 /// start and those in goal_pause g states at their goal, after `free_pause` (B, 1; undefined = 0)
 /// more states at the goal that are not marked known: the network learns to arrive early and
 /// stay; likewise `free_pause_start` unmarked states after the known start states (leave late).
+/// `part_from` / `part_to` (B, 1 floats in [0, 1]; undefined = 0 and 1) take that part of the
+/// stored line instead of all of it: a shorter straight line, covered at a slower pace.
 /// Returns (x0 (B, D, L), scaled return condition (B, 1), known-state mask (B, 1, L)).
 /// Needs s + g + both free pauses <= L - 2 wherever both ends pause.
 std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const TrainingData& td, const torch::Tensor& idx,
                                                                   const torch::Tensor& start_pause,
                                                                   const torch::Tensor& goal_pause, const torch::Tensor& s,
                                                                   const torch::Tensor& g, const torch::Tensor& free_pause = {},
-                                                                  const torch::Tensor& free_pause_start = {});
+                                                                  const torch::Tensor& free_pause_start = {},
+                                                                  const torch::Tensor& part_from = {},
+                                                                  const torch::Tensor& part_to = {});
 
 }  // namespace ompl_ddp::model

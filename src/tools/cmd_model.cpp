@@ -76,6 +76,11 @@ void addTrain(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--free-pause-start", opt->t.train.max_free_pause_start,
                   "Longest unmarked wait at the start after its known states (states; 0 = none)")
       ->capture_default_str();
+  cmd->add_option("--part-prob", opt->t.train.part_prob,
+                  "Probability of training on a random part of a line (a shorter line at a slower pace)")
+      ->capture_default_str();
+  cmd->add_option("--min-part", opt->t.train.min_part, "Shortest part of the line taken with --part-prob (fraction)")
+      ->capture_default_str();
   cmd->add_option("--sparse-margin", opt->t.train.sparse_margin,
                   "With --reward sparse: label states closer than this (m) to an obstacle as collisions")
       ->capture_default_str();
@@ -129,6 +134,7 @@ void printModelInfo(const std::string& path) {
               static_cast<long long>(i.steps), util::formatDuration(i.train_seconds).c_str(), i.loss, i.train.batch,
               i.train.learning_rate, i.train.cosine_lr ? " (cosine decay)" : "", i.train.ema_decay, i.train.cond_dropout, i.train.inpaint_prob, i.train.max_inpaint, i.train.pause_both,
               i.train.max_free_pause, i.train.max_free_pause_start);
+  if (i.train.part_prob > 0) std::printf("  parts of lines: %g of the paths, >= %g of their line\n", i.train.part_prob, i.train.min_part);
   if (i.train.sparse_margin > 0) std::printf("  sparse reward margin: %g m\n", i.train.sparse_margin);
   std::printf("  data: %s\n  command: %s\n", i.data_file.c_str(), i.command.c_str());
 }

@@ -204,6 +204,75 @@ TEST(Trainer, FreePauseArrivesEarlyAndWaitsUnmarked) {
   EXPECT_FALSE(torch::allclose(x[0].select(1, L - 4), td.x0[0].select(1, L - 1), 1e-5, 1e-6));
 }
 
+TEST(Trainer, PartsOfLinesAreRecordedAndRefusedOutOfRange) {
+  TempDir dir("train_part");
+  auto o = tinyTrainOptions(tinyModels().data, dir.file("m.ckpt"), scene::RewardType::Dense, 3);
+  o.train.part_prob = 0.5;
+  o.train.min_part = 0.3;
+  model::train(o);
+  const auto info = model::readModelInfo(dir.file("m.ckpt"));
+  EXPECT_DOUBLE_EQ(info.train.part_prob, 0.5);
+  EXPECT_DOUBLE_EQ(info.train.min_part, 0.3);
+  const auto refused = [&](double prob, double min_part, const std::string& text) {
+    o.train.part_prob = prob;
+    o.train.min_part = min_part;
+    try {
+      model::train(o);
+      ADD_FAILURE() << "part " << prob << ", " << min_part << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  refused(1.5, 0.2, "--part-prob must be in [0, 1], got 1.5");
+  refused(0.5, 0.0, "--min-part must be in (0, 1], got 0");
+}
+
+// A part of the line: the path runs from the stored line's point at `from` to its point at `to`
+// (fractions of it) at an even, slower pace, and its condition is the return of that part.
+TEST(Trainer, APartOfTheLineIsAShorterLineAtASlowerPace) {
+  const auto& ds = data::readDataset(tinyModels().data);
+  const auto norm = model::Normalizer::fromWorkspace(ds.meta.workspace_min, ds.meta.workspace_max);
+  const double scale = scene::returnScale(ds.states());
+  const auto td = model::prepareTrainingData(ds, norm, scene::RewardType::Dense, scale, 3);
+  const std::int64_t L = ds.states();
+  const torch::Tensor idx = torch::arange(2);
+  const torch::Tensor no = torch::zeros({2, 1}, torch::kBool);
+  const torch::Tensor one = torch::ones({2, 1}, torch::kLong);
+  const torch::Tensor from = torch::tensor({0.0F, 0.25F}).view({2, 1});
+  const torch::Tensor to = torch::tensor({1.0F, 0.75F}).view({2, 1});
+  const auto [x, cond, known] = model::pausedBatch(td, idx, no, no, one, one, {}, {}, from, to);
+  // Path 0 takes all of its line: the stored path and its stored return.
+  EXPECT_TRUE(torch::allclose(x[0], td.x0[0], 1e-5, 1e-6));
+  EXPECT_NEAR(cond[0][0].item<double>(), ds.dense_return[0] / scale, 1e-4);
+  // Path 1 runs from a quarter to three quarters of its line, evenly spaced, half as long.
+  const torch::Tensor line = td.x0[1];
+  const auto at = [&](double fraction) {
+    const double u = fraction * static_cast<double>(L - 1);
+    const auto i = static_cast<std::int64_t>(std::floor(u));
+    const double f = u - static_cast<double>(i);
+    return line.select(1, i) * (1 - f) + line.select(1, std::min(i + 1, L - 1)) * f;
+  };
+  EXPECT_TRUE(torch::allclose(x[1].select(1, 0), at(0.25), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(x[1].select(1, L - 1), at(0.75), 1e-5, 1e-6));
+  const torch::Tensor steps = (x[1].narrow(1, 1, L - 1) - x[1].narrow(1, 0, L - 1)).norm(2, 0);
+  const torch::Tensor stored = (line.narrow(1, 1, L - 1) - line.narrow(1, 0, L - 1)).norm(2, 0);
+  EXPECT_LT((steps - steps.mean()).abs().max().item<double>(), 1e-4);
+  EXPECT_NEAR(steps.sum().item<double>(), 0.5 * stored.sum().item<double>(), 1e-4);
+  // Its condition is the discounted return of the interpolated rewards along that part.
+  double expected = 0;
+  const auto r = td.rewards[1];
+  for (std::int64_t t = 0; t < L; ++t) {
+    const double u = (0.25 + 0.5 * static_cast<double>(t) / static_cast<double>(L - 1)) * static_cast<double>(L - 1);
+    const auto i = static_cast<std::int64_t>(std::floor(u));
+    const double f = u - static_cast<double>(i);
+    const double reward = r[i].item<double>() * (1 - f) + r[std::min(i + 1, L - 1)].item<double>() * f;
+    expected += std::pow(ds.meta.gamma, static_cast<double>(t)) * reward;
+  }
+  EXPECT_NEAR(cond[1][0].item<double>(), expected / scale, 1e-4);
+  EXPECT_GT(std::abs(cond[1][0].item<double>() - ds.dense_return[1] / scale), 1e-4);
+  EXPECT_FALSE(known.any().item<bool>());
+}
+
 TEST(Trainer, FreePauseAtTheStartLeavesLateUnmarked) {
   const auto& ds = data::readDataset(tinyModels().data);
   const auto norm = model::Normalizer::fromWorkspace(ds.meta.workspace_min, ds.meta.workspace_max);

@@ -107,6 +107,13 @@ struct TrainConfig {
   /// The same at the start: a start pause is followed by q more unmarked states at the start
   /// (q uniform in [0, max_free_pause_start]): the network learns to leave late rather than jump.
   int max_free_pause_start{0};
+  /// Probability that a training path is a random part of its stored line (a fraction uniform
+  /// in [min_part, 1] of it, at a random place) spread over all its states: a shorter straight
+  /// line at a slower pace, with its return recomputed. The data's lines are rarely short, so
+  /// without it the network knows few slow paces, and a long horizon over a short distance
+  /// (the closed loop's later plans) is filled by a detour. 0 = none.
+  double part_prob{0.0};
+  double min_part{0.2};
   /// Sparse reward only: a state closer than this (m) to an obstacle is labelled as a collision
   /// (reward -1) in training, so that the return the sampler asks for (0) means a clearance of
   /// at least the margin rather than of a hair. Validity and selection still use the true
