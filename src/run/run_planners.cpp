@@ -83,6 +83,12 @@ bool isDiffusionRunPlanner(const std::string& name) {
   return std::find(strategies.begin(), strategies.end(), name) != strategies.end();
 }
 
+sampling::SamplerOptions loopSamplerOptions() {
+  sampling::SamplerOptions o;
+  o.prefer_short = false;
+  return o;
+}
+
 void validate(const RunPlannerOptions& o) {
   sampling::validate(o.sampler);
   if (!(std::isfinite(o.classic_time_s) && o.classic_time_s > 0.0))
@@ -97,10 +103,9 @@ void validate(const RunPlannerOptions& o) {
   if (!(std::isfinite(o.stall_distance_m) && o.stall_distance_m > 0.0))
     throw std::invalid_argument("RunPlannerOptions: stall_distance_m = " + std::to_string(o.stall_distance_m) +
                                 " must be > 0");
-  if (o.min_horizon < 0 || o.min_horizon > o.sampler.horizon)
-    throw std::invalid_argument("RunPlannerOptions: min_horizon = " + std::to_string(o.min_horizon) + " must be in [0, " +
-                                std::to_string(o.sampler.horizon) + "] (the sampler's horizon)");
-  if (o.min_horizon > 0) {
+  if (o.min_horizon < 0)
+    throw std::invalid_argument("RunPlannerOptions: min_horizon = " + std::to_string(o.min_horizon) + " must be >= 0");
+  if (o.min_horizon > 0 && o.min_horizon < o.sampler.horizon) {
     sampling::SamplerOptions shortest = o.sampler;
     shortest.horizon = o.min_horizon;
     try {
@@ -206,7 +211,7 @@ sim::PlanResponse RunPlanner::plan(const sim::PlanRequest& request) {
 sim::PlanResponse RunPlanner::Impl::planDiffusion(const sim::PlanRequest& request) {
   sampling::SamplerOptions so = options.sampler;
   so.seed = options.sampler.seed * 1000 + static_cast<std::uint64_t>(stats.plans);
-  if (options.min_horizon > 0) {
+  if (options.min_horizon > 0 && options.min_horizon < options.sampler.horizon) {
     const double d = (request.goal.position - request.from.position).norm();
     if (stats.plans == 0) first_distance = d;
     if (first_distance > 0.0) {

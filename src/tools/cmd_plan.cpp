@@ -37,7 +37,8 @@ void SamplerFlags::add(CLI::App& cmd, bool with_strategy) {
   cmd.add_flag("--retime,!--no-retime", options.retime,
                "Spread the free states evenly along the sampled path (default: the model's own timing)");
   cmd.add_flag("--prefer-short,!--no-prefer-short", options.prefer_short,
-               "Best-of-n: the shortest valid path (default: the highest dense return)");
+               options.prefer_short ? "Best-of-n: the shortest valid path (default), or the valid one of highest dense return (--no-prefer-short)"
+                                    : "Best-of-n: the valid path of highest dense return (default), or the shortest valid one (--prefer-short)");
   cmd.add_option("--harmonize", options.harmonize, "Extra noise-and-denoise passes of each step (RePaint)")
       ->capture_default_str();
   cmd.add_option("--start-noise", options.start_noise,

@@ -38,7 +38,7 @@ struct LoopFlags {
   double plan_time = 1.0;
   double speed = 0.1;
   int track_states = 64;
-  int min_horizon = 0;
+  int min_horizon = run::RunPlannerOptions{}.min_horizon;
   int max_plans = 50;
   double margin = 0.0;
   bool simplify = false;
@@ -57,7 +57,7 @@ struct LoopFlags {
     cmd.add_option("--speed", speed, "TCP speed of the setpoints (m/s) on the first plan")->check(positiveNumber())->capture_default_str();
     cmd.add_option("--track-states", track_states, "m: states streamed before replanning")->check(positiveNumber())->capture_default_str();
     cmd.add_option("--min-horizon", min_horizon,
-                   "DDP: 0 = every plan at --horizon; > 0 = the horizon shrinks with the distance left, down to this")
+                   "DDP: the horizon shrinks with the distance left, down to this; 0 = every plan at --horizon (the paper's loop)")
         ->check(nonNegativeNumber())
         ->capture_default_str();
     cmd.add_option("--max-plans", max_plans, "Plans per run; then the run stops (stop reason plan_budget)")
@@ -128,6 +128,7 @@ void addRun(CLI::App& app) {
       ->check(positiveNumber())
       ->capture_default_str();
   opt->loop.add(*cmd);
+  opt->flags.options = run::loopSamplerOptions();
   opt->flags.add(*cmd, false);
   cmd->callback([opt]() {
     const scene::Scene scene = scene::loadScene(opt->scene);
@@ -217,6 +218,7 @@ void addExperiment(CLI::App& app) {
   cmd->add_flag("--no-figures", opt->no_figures, "No path figures (frames are still rendered)");
   cmd->add_flag("--quiet", opt->quiet, "No progress bar");
   opt->loop.add(*cmd);
+  opt->flags.options = run::loopSamplerOptions();
   opt->flags.options.seed = 1;
   opt->flags.add(*cmd, false);
   cmd->callback([opt, cmd]() {

@@ -126,6 +126,36 @@ TEST(RunPlanner, DiffusionStrategiesSampleTimeIndexedPathsFromTheTcpToTheGoal) {
   EXPECT_EQ(planner.stats().plans, 1);
 }
 
+// In the loop, best of n is the valid path of highest dense return (the shortest grazes the
+// obstacles the arm then touches): the plan is the sampler's choice by return for the same seed.
+TEST(RunPlanner, TheLoopTakesTheValidPathOfHighestReturnAndShrinksItsHorizonByDefault) {
+  EXPECT_FALSE(RunPlannerOptions{}.sampler.prefer_short);
+  EXPECT_EQ(RunPlannerOptions{}.min_horizon, 32);
+  const scene::Scene scene = scn1();
+  const auto sampler = tinySampler(scene);
+  RunPlannerOptions options = smallDiffusion(4, 4);
+  const PlanRequest request = across(scene);
+  // A run seed whose first batch has another shortest valid path than the one of highest return.
+  sampling::SampleResult byReturn;
+  bool differ = false;
+  for (std::uint64_t seed = 0; seed < 10 && !differ; ++seed) {
+    options.sampler.seed = seed;
+    sampling::SamplerOptions so = options.sampler;
+    so.strategy = sampling::Strategy::CfgDense;
+    so.seed = seed * 1000;  // the seed of a run's first plan
+    byReturn = sampler->sample(request.from, request.goal, so);
+    so.prefer_short = true;
+    const sampling::SampleResult shortest = sampler->sample(request.from, request.goal, so);
+    differ = byReturn.best >= 0 && shortest.best >= 0 && byReturn.best != shortest.best;
+  }
+  ASSERT_TRUE(differ) << "in 10 seeds the shortest valid path was always the one of highest return";
+  RunPlanner planner("cfg-dense", scene, sampler, options);
+  const PlanResponse r = planner.plan(request);
+  const auto& expected = byReturn.paths[static_cast<std::size_t>(byReturn.best)];
+  ASSERT_EQ(r.path.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_LT((r.path[i].position - expected[i].position).norm(), 1e-9) << i;
+}
+
 TEST(RunPlanner, AMinimumHorizonShrinksThePlansWithTheDistanceLeft) {
   const scene::Scene scene = scn1();
   RunPlannerOptions options = smallDiffusion(2, 4);
@@ -146,8 +176,15 @@ TEST(RunPlanner, AMinimumHorizonShrinksThePlansWithTheDistanceLeft) {
   unchanged.plan(first);
   EXPECT_EQ(unchanged.plan(near).path.size(), 65u);
 
+  // A floor at or above the horizon keeps every plan at the horizon.
+  RunPlannerOptions above = options;
+  above.min_horizon = 65;
+  RunPlanner kept("cfg-dense", scene, tinySampler(scene), above);
+  kept.plan(first);
+  EXPECT_EQ(kept.plan(near).path.size(), 65u);
+
   RunPlannerOptions bad = options;
-  bad.min_horizon = 65;
+  bad.min_horizon = -1;
   EXPECT_THROW(RunPlanner("cfg-dense", scene, tinySampler(scene), bad), std::invalid_argument);
   bad.min_horizon = 8;  // 5 + 5 pinned states leave none free
   EXPECT_THROW(RunPlanner("cfg-dense", scene, tinySampler(scene), bad), std::invalid_argument);

@@ -29,11 +29,18 @@ std::vector<std::string> parseRunPlannerList(const std::string& list);
 /// True for the five DDP strategies (canonical name).
 bool isDiffusionRunPlanner(const std::string& name);
 
+/// The sampler's defaults with best of n by dense return (prefer_short = false), the paper's
+/// selection: the defaults of RunPlannerOptions, `ddp run` and `ddp experiment`.
+sampling::SamplerOptions loopSamplerOptions();
+
 struct RunPlannerOptions {
   /// The diffusion sampler's options (horizon h = 128, n = 5, steps, guidance, ...); the
   /// strategy comes from the planner's name. Plan k (0, 1, ...) of a run samples with seed
   /// `seed * 1000 + k`, so replans draw fresh noise and runs with other seeds differ.
-  sampling::SamplerOptions sampler{};
+  /// Best of n is the valid path of highest dense return here (loopSamplerOptions()), not the
+  /// shortest as in open-loop planning: the validity check sees the end-effector point only, and
+  /// the shortest valid path grazes obstacles that the arm around it then touches (docs/SIM.md).
+  sampling::SamplerOptions sampler{loopSamplerOptions()};
   /// Planning time of the classic planners (s) per plan. RRT* optimises path length for all
   /// of it; RRT, PRM and RRTConnect stop at their first solution.
   double classic_time_s{1.0};
@@ -58,11 +65,14 @@ struct RunPlannerOptions {
   /// stall_plans = 0 turns it off.
   int stall_plans{10};
   double stall_distance_m{0.01};
-  /// 0: every DDP plan samples sampler.horizon states. > 0: the horizon shrinks with the
-  /// distance left, so the plan's time steps keep the first plan's pace: plan k samples
-  /// h_k = round(h d_k / d_0) states, at least min_horizon (d = straight distance from the
-  /// measured TCP to the goal, d_0 that of the first plan, h = sampler.horizon).
-  int min_horizon{0};
+  /// 0: every DDP plan samples sampler.horizon states (the paper's loop). > 0 (default 32): the
+  /// horizon shrinks with the distance left, so the plan's time steps keep the first plan's
+  /// pace: plan k samples h_k = round(h d_k / d_0) states, at least min_horizon (d = straight
+  /// distance from the measured TCP to the goal, d_0 that of the first plan, h = sampler.horizon).
+  /// With a fixed h the later plans have time to spare over a short distance, and the local
+  /// network fills it with a detour instead of a slow approach (docs/SIM.md). A min_horizon at
+  /// or above sampler.horizon keeps every plan at sampler.horizon.
+  int min_horizon{32};
 };
 
 /// Throws std::invalid_argument naming the option.
