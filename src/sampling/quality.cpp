@@ -7,6 +7,7 @@
 
 #include "ompl_ddp/geometry/random.h"
 #include "ompl_ddp/scene/shortest_path.h"
+#include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/progress.h"
 
 namespace ompl_ddp::sampling {
@@ -121,7 +122,11 @@ std::vector<EvalRow> evaluateStrategies(const DiffusionSampler& sampler, const s
         ++row.varied_orientation_queries;
       }
       times.push_back(r.total_ms);
-      any += std::any_of(r.metrics.begin(), r.metrics.end(), [](const PathMetrics& pm) { return pm.valid; }) ? 1 : 0;
+      const int valid_samples =
+          static_cast<int>(std::count_if(r.metrics.begin(), r.metrics.end(), [](const PathMetrics& pm) { return pm.valid; }));
+      any += valid_samples > 0 ? 1 : 0;
+      row.per_query.push_back({static_cast<int>(i), m.valid, valid_samples, m.min_clearance, m.model_goal_gap, m.model_start_gap,
+                               m.length, reference_lengths.empty() ? std::nan("") : reference_lengths[i], r.total_ms});
       bar.update(++done, toString(s));
     }
     const double q = std::max(1, row.queries);
@@ -164,6 +169,23 @@ std::string formatEvalTable(const std::vector<EvalRow>& rows) {
                   num(r.mean_length_ratio, "%.2f").c_str(), num(r.mean_max_rotation_equal, "%.3f").c_str(),
                   num(r.mean_extra_rotation, "%.3f").c_str(), r.median_time_ms);
     out += line;
+  }
+  return out;
+}
+
+std::string formatEvalQueriesCsv(const std::vector<EvalRow>& rows, const std::vector<scene::Query>& queries) {
+  std::string out =
+      "strategy,query,start_x,start_y,start_z,goal_x,goal_y,goal_z,valid,valid_samples,min_clearance_m,model_goal_gap_m,"
+      "model_start_gap_m,length_m,shortest_m,time_ms\n";
+  for (const auto& r : rows) {
+    for (const auto& q : r.per_query) {
+      const auto& a = queries.at(static_cast<std::size_t>(q.query)).start.position;
+      const auto& b = queries.at(static_cast<std::size_t>(q.query)).goal.position;
+      out += util::format("%s,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%.5f,%.5f,%.5f,%.4f,%s,%.1f\n", toString(r.strategy), q.query,
+                          a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), q.valid ? 1 : 0, q.valid_samples, q.min_clearance,
+                          q.model_goal_gap, q.model_start_gap, q.length,
+                          std::isfinite(q.shortest) ? util::format("%.4f", q.shortest).c_str() : "", q.time_ms);
+    }
   }
   return out;
 }

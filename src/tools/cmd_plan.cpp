@@ -10,6 +10,7 @@
 #include "ompl_ddp/geometry/pose_json.h"
 #include "ompl_ddp/model/compute.h"
 #include "ompl_ddp/sampling/quality.h"
+#include "ompl_ddp/util/atomic_file.h"
 #include "sampler_flags.h"
 
 namespace ompl_ddp::cli {
@@ -129,6 +130,7 @@ void addEval(CLI::App& app) {
     std::uint64_t query_seed = 1;
     bool quiet = false;
     bool same_orientation = false;
+    std::string per_query;
     SamplerFlags flags;
   };
   auto opt = std::make_shared<Options>();
@@ -143,6 +145,7 @@ void addEval(CLI::App& app) {
   cmd->add_flag("--same-orientation", opt->same_orientation,
                 "Every query at the scene's default orientation (default: every second query with random start and goal orientations)");
   cmd->add_flag("--quiet", opt->quiet, "No progress bar");
+  cmd->add_option("--per-query", opt->per_query, "Also write every query's result (CSV: start, goal, valid, samples valid, ...) to this file");
   opt->flags.add(*cmd, false);
   cmd->callback([opt]() {
     const scene::Scene scene = scene::loadScene(opt->scene);
@@ -166,6 +169,7 @@ void addEval(CLI::App& app) {
     const auto queries = sampling::crossingQueries(*world, opt->queries, opt->query_seed, !opt->same_orientation);
     const auto reference = sampling::referenceLengths(*world, queries);
     const auto rows = sampling::evaluateStrategies(sampler, queries, strategies, so, !opt->quiet, reference);
+    if (!opt->per_query.empty()) util::writeFileAtomically(opt->per_query, sampling::formatEvalQueriesCsv(rows, queries));
     double reference_sum = 0;
     int reference_count = 0;
     for (double r : reference) {

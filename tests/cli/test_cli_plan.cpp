@@ -2,6 +2,12 @@
 // input refused with its name and exit code 1.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "../support/tiny_model.h"
@@ -127,11 +133,33 @@ TEST(CliInfo, SystemNamesTheBlasLibtorchLoadsAndItsThreads) {
   EXPECT_NE(r.output.find("give a checkpoint, --system, or both"), std::string::npos) << r.output;
 }
 
-TEST(CliEval, PrintsATableRowPerStrategy) {
+TEST(CliEval, PrintsATableRowPerStrategyAndWritesEveryQuery) {
+  TempDir dir("cli_eval");
+  const std::string csv = dir.file("queries.csv");
   const auto r = runCommand(ddp("eval --quiet --scene " + sourcePath("config/scenes/scn1.yaml") + " --models " +
-                                tinyModels().dir + " --queries 2 --strategies cfg-dense,cg --horizon 32 --samples 2 --steps 5"));
+                                tinyModels().dir + " --queries 3 --strategies cfg-dense,cg --horizon 32 --samples 2 --steps 5" +
+                                " --per-query " + csv));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("| cfg-dense | "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("| cg | "), std::string::npos);
-  EXPECT_NE(r.output.find("/2 ("), std::string::npos);
+  EXPECT_NE(r.output.find("/3 ("), std::string::npos);
+  // One line per strategy and query; the valid ones add up to the table's count.
+  std::ifstream in(csv);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line.rfind("strategy,query,start_x,start_y,start_z,goal_x,goal_y,goal_z,valid,valid_samples,", 0), 0u) << line;
+  std::map<std::string, int> rows, valid;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 15u) << line;
+    ++rows[f[0]];
+    valid[f[0]] += std::stoi(f[8]);
+    EXPECT_LE(std::stoi(f[8]), std::stoi(f[9])) << "a valid chosen path is one of the valid samples: " << line;
+    EXPECT_LT(std::stod(f[4]), 1.0);  // a position, not a shifted column
+  }
+  EXPECT_EQ(rows["cfg-dense"], 3);
+  EXPECT_EQ(rows["cg"], 3);
+  EXPECT_NE(r.output.find("| cg | " + std::to_string(valid["cg"]) + "/3 ("), std::string::npos) << r.output;
 }

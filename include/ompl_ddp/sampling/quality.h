@@ -29,6 +29,19 @@ struct RotationFigures {
 };
 RotationFigures rotationFigures(const geometry::Path& path);
 
+/// One query of an EvalRow: the chosen path's figures.
+struct EvalQuery {
+  int query{0};              ///< index into the queries
+  bool valid{false};         ///< the chosen path
+  int valid_samples{0};      ///< of the n drawn
+  double min_clearance{0};
+  double model_goal_gap{0};
+  double model_start_gap{0};
+  double length{0};
+  double shortest{0};        ///< reference length (NaN where unknown)
+  double time_ms{0};
+};
+
 struct EvalRow {
   Strategy strategy{Strategy::Cg};
   int queries{0};
@@ -50,6 +63,7 @@ struct EvalRow {
   int varied_orientation_queries{0};
   double median_time_ms{0};
   double mean_any_valid{0};  ///< fraction of queries where at least one of the n samples was valid
+  std::vector<EvalQuery> per_query;  ///< every query, in order
 };
 
 /// Plans every query with every strategy (seed = base seed + query index) and tabulates the
@@ -64,5 +78,10 @@ std::vector<double> referenceLengths(const scene::CollisionWorld& world, const s
 
 /// Markdown table of the rows.
 std::string formatEvalTable(const std::vector<EvalRow>& rows);
+
+/// CSV of every query of every row, with its start and goal: strategy, query, start_x..z,
+/// goal_x..z, valid, valid_samples, min_clearance_m, model_goal_gap_m, model_start_gap_m,
+/// length_m, shortest_m, time_ms.
+std::string formatEvalQueriesCsv(const std::vector<EvalRow>& rows, const std::vector<scene::Query>& queries);
 
 }  // namespace ompl_ddp::sampling
