@@ -39,9 +39,9 @@ for scn in scn1 scn2; do
 done
 
 echo
-echo "== 4. execute on the simulated Panda (Cartesian impedance control, each plan executed to its end, scn1 'across')"
-for planner in cg RRTConnect; do
-  $ddp run --scene config/scenes/scn1.yaml --models models/scn1 --planner $planner --query across --seed 0 --track-states 128 \
+echo "== 4. execute on the simulated Panda (Cartesian impedance control, replanning after 64 states, scn1 'across')"
+for planner in cfg-dense RRTConnect; do
+  $ddp run --scene config/scenes/scn1.yaml --models models/scn1 --planner $planner --query across --seed 0 \
     --time-limit 30 --log $out/run-$planner.csv --frames $out/run-$planner-frames.png
 done
 
