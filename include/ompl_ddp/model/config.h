@@ -109,9 +109,9 @@ struct TrainConfig {
   int max_free_pause_start{0};
   /// Probability that a training path is a random part of its stored line (a fraction uniform
   /// in [min_part, 1] of it, at a random place) spread over all its states: a shorter straight
-  /// line at a slower pace, with its return recomputed. The data's lines are rarely short, so
-  /// without it the network knows few slow paces, and a long horizon over a short distance
-  /// (the closed loop's later plans) is filled by a detour. 0 = none.
+  /// line at a slower pace, with its return recomputed (the data's lines are rarely short).
+  /// Tried against the detours of a long horizon over a short distance; it did not remove them
+  /// (models/README.md, "Parts of lines"). 0 = none.
   double part_prob{0.0};
   double min_part{0.2};
   /// Sparse reward only: a state closer than this (m) to an obstacle is labelled as a collision
