@@ -39,6 +39,9 @@ std::vector<std::string> strategyNames() {
   return out;
 }
 
+// min_horizon below the sampler's horizon: later plans sample fewer states.
+bool shrinksHorizon(const RunPlannerOptions& o) { return o.min_horizon > 0 && o.min_horizon < o.sampler.horizon; }
+
 }  // namespace
 
 std::vector<std::string> runPlannerNames() {
@@ -105,7 +108,7 @@ void validate(const RunPlannerOptions& o) {
                                 " must be > 0");
   if (o.min_horizon < 0)
     throw std::invalid_argument("RunPlannerOptions: min_horizon = " + std::to_string(o.min_horizon) + " must be >= 0");
-  if (o.min_horizon > 0 && o.min_horizon < o.sampler.horizon) {
+  if (shrinksHorizon(o)) {
     sampling::SamplerOptions shortest = o.sampler;
     shortest.horizon = o.min_horizon;
     try {
@@ -211,7 +214,7 @@ sim::PlanResponse RunPlanner::plan(const sim::PlanRequest& request) {
 sim::PlanResponse RunPlanner::Impl::planDiffusion(const sim::PlanRequest& request) {
   sampling::SamplerOptions so = options.sampler;
   so.seed = options.sampler.seed * 1000 + static_cast<std::uint64_t>(stats.plans);
-  if (options.min_horizon > 0 && options.min_horizon < options.sampler.horizon) {
+  if (shrinksHorizon(options)) {
     const double d = (request.goal.position - request.from.position).norm();
     if (stats.plans == 0) first_distance = d;
     if (first_distance > 0.0) {

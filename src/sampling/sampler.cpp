@@ -228,7 +228,8 @@ PathMetrics scorePath(geometry::Path& path, const geometry::Pose& start, const g
   return metrics;
 }
 
-// Best-of-n (Diffuser's sort_by_values): a valid path first, then the highest dense return.
+// Best-of-n: a valid path first, then the highest dense return (Diffuser's sort_by_values) or,
+// with prefer_short, the shortest.
 int selectBest(const std::vector<PathMetrics>& metrics, bool prefer_short) {
   int best = -1;
   for (int b = 0; b < static_cast<int>(metrics.size()); ++b) {
@@ -294,8 +295,8 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
     // RePaint's resampling (Lugmayr et al. 2022): the step is taken, noised back to k and taken
     // again, `harmonize` more times, so the free states settle against the pinned ones.
     const int repeats = k_prev >= 0 ? o.harmonize : 0;
+    const double w = k < o.guidance_switch * (sch.steps() - 1) ? o.late_guidance_scale : o.guidance_scale;
     for (int r = 0; r <= repeats; ++r) {
-      const double w = k < o.guidance_switch * (sch.steps() - 1) ? o.late_guidance_scale : o.guidance_scale;
       const torch::Tensor prediction = guidedPrediction(net, device, x, cond.mask, k, c, w, cfg);
       double sigma = 0;
       torch::Tensor mean = reverseMean(sch, info.train.prediction, x, prediction, k, k_prev, o.eta, sigma);
