@@ -1,6 +1,7 @@
 // Latency of one diffusion planning query with the shipped models: n = 5 paths, horizon 128,
 // guidance on, for each strategy, with the default (strided) step count and with the full
-// 200-step DDPM. Run: build/benchmarks/bench_sampler [--benchmark_repetitions=5]
+// 200-step DDPM; cfg-dense also without the particle resampling (steer:0), the paper's sampler.
+// Run: build/benchmarks/bench_sampler [--benchmark_repetitions=5]
 // Environment: OMPL_DDP_MODELS (default models/scn1), OMPL_DDP_SCENE (default config/scenes/scn1.yaml).
 #include <benchmark/benchmark.h>
 
@@ -32,7 +33,7 @@ const Setup& setup() {
   return s;
 }
 
-void planQuery(benchmark::State& state, sampling::Strategy strategy, int steps) {
+void planQuery(benchmark::State& state, sampling::Strategy strategy, int steps, double steer) {
   const Setup& s = setup();
   const auto& q = s.scene.queries.at(0);
   sampling::SamplerOptions o;
@@ -40,6 +41,7 @@ void planQuery(benchmark::State& state, sampling::Strategy strategy, int steps) 
   o.horizon = 128;
   o.samples = 5;
   if (steps > 0) o.steps = steps;
+  if (steer >= 0) o.steer = steer;
   std::uint64_t seed = 0;
   int valid = 0, total = 0;
   for (auto _ : state) {
@@ -60,9 +62,13 @@ int main(int argc, char** argv) {
   const sampling::SamplerOptions defaults;
   for (auto strategy : sampling::allStrategies()) {
     const std::string name = std::string("query/") + sampling::toString(strategy) + "/steps:" + std::to_string(defaults.steps);
-    benchmark::RegisterBenchmark(name.c_str(), planQuery, strategy, 0)->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark(name.c_str(), planQuery, strategy, 0, -1.0)->Unit(benchmark::kMillisecond)->UseRealTime();
   }
-  benchmark::RegisterBenchmark("query/cfg-dense+cg/steps:200", planQuery, sampling::Strategy::CfgDenseCg, 200)
+  const std::string plain = "query/cfg-dense/steps:" + std::to_string(defaults.steps) + "/steer:0";
+  benchmark::RegisterBenchmark(plain.c_str(), planQuery, sampling::Strategy::CfgDense, 0, 0.0)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("query/cfg-dense+cg/steps:200", planQuery, sampling::Strategy::CfgDenseCg, 200, -1.0)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime()
       ->Iterations(5);

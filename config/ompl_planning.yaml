@@ -14,6 +14,7 @@ planner_configs:
     samples: 5                          # n paths a batch (best-of-n)
     steps: 12                           # denoising steps, strided over the model's K
     harmonize: 3                        # extra noise-and-denoise passes of each step (RePaint)
+    steer: 200                          # resample the n samples by their predicted collisions (0: off)
     eta: 1.0                            # strided-step noise: 1 DDPM-like, 0 DDIM
     guidance_scale: 3.0                 # classifier-free guidance weight w, upper half of the chain
     late_guidance_scale: 1.2            # w below guidance_switch (the paper's)

@@ -258,8 +258,8 @@ std::string formatResultsDocument(const std::vector<SceneStudies>& scenes, const
     out += util::format("- Reverse process: %d denoising steps strided over the model's K = %d (eta = %g), each followed "
                   "by %d harmonizing pass(es) (noised back and denoised again), classifier-free guidance w = %g, %d start "
                   "state(s) pinned, no cost guidance (strategies cfg-dense and cfg-sparse, as in the paper's open-loop "
-                  "studies), no re-timing. The paper samples all K = 200 steps; %d steps keep the whole report within a few "
-                  "minutes on a 2-core CPU.\n",
+                  "studies), no re-timing, no particle resampling. The paper samples all K = 200 steps; %d steps keep the "
+                  "whole report within a few minutes on a 2-core CPU.\n",
                   o.steps, K, o.eta, o.harmonize, o.guidance_scale, o.start_repeats, o.steps);
   }
   out += "- Metrics per path (`sampling::evaluatePath`): *valid* = every state in the workspace and collision-free, every "

@@ -28,6 +28,7 @@ const std::vector<SamplerParameter> kParameters{
     {"prefer_short", &Options::prefer_short},
     {"start_noise", &Options::start_noise, 0.001, 0.001, 1.0},
     {"harmonize", &Options::harmonize, 0, 1, 20},
+    {"steer", &Options::steer, 0.0, 1.0, 1e6},
     {"seed", &Options::seed},
 };
 

@@ -97,4 +97,19 @@ torch::Tensor costGuidanceStep(const torch::Tensor& mean, const model::Normalize
   return mean + (step_world.to(torch::kFloat32) / scale);
 }
 
+std::vector<std::int64_t> systematicResample(const std::vector<double>& weights, double u) {
+  const auto n = static_cast<std::int64_t>(weights.size());
+  double total = 0;
+  for (double w : weights) total += w;
+  std::vector<std::int64_t> picks;
+  double cumulative = 0;
+  std::int64_t b = 0;
+  for (std::int64_t j = 0; j < n; ++j) {
+    const double point = (static_cast<double>(j) + u) / static_cast<double>(n) * total;
+    while (b < n - 1 && cumulative + weights[static_cast<std::size_t>(b)] <= point) cumulative += weights[static_cast<std::size_t>(b++)];
+    picks.push_back(b);
+  }
+  return picks;
+}
+
 }  // namespace ompl_ddp::sampling

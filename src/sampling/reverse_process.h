@@ -60,4 +60,8 @@ torch::Tensor reverseMean(const model::NoiseSchedule& schedule, model::Predictio
 torch::Tensor costGuidanceStep(const torch::Tensor& mean, const model::Normalizer& normalizer, const geometry::Pose& goal,
                                const CostWeights& weights, const scene::CollisionWorld& world, double stride);
 
+/// Systematic resampling: n indices into `weights` (non-negative, not all 0), index b taken
+/// floor or ceil of n weights[b] / sum times, in order; u in [0, 1) is the one uniform draw.
+std::vector<std::int64_t> systematicResample(const std::vector<double>& weights, double u);
+
 }  // namespace ompl_ddp::sampling

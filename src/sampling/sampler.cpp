@@ -228,6 +228,37 @@ PathMetrics scorePath(geometry::Path& path, const geometry::Pose& start, const g
   return metrics;
 }
 
+// SamplerOptions::steer: the fraction of each predicted clean path's states (n, D, L) in
+// collision (minus the mean sparse reward), by their positions (the first three channels, in
+// world units). Leaving the workspace is not counted: the early, blurred predictions spill
+// over its faces wherever the path runs along one, which says nothing of the route.
+std::vector<double> collidingFractions(const torch::Tensor& x0, const model::Normalizer& normalizer,
+                                     const scene::CollisionWorld& world) {
+  const torch::Tensor in = x0.to(torch::kFloat64).contiguous();
+  auto a = in.accessor<double, 3>();
+  std::vector<double> fractions;
+  for (std::int64_t b = 0; b < in.size(0); ++b) {
+    int colliding = 0;
+    for (std::int64_t t = 0; t < in.size(2); ++t) {
+      Eigen::Vector3d p;
+      for (int ch = 0; ch < 3; ++ch) p[ch] = a[b][ch][t] * normalizer.scale[ch] + normalizer.offset[ch];
+      if (world.inCollision(p)) ++colliding;
+    }
+    fractions.push_back(static_cast<double>(colliding) / static_cast<double>(in.size(2)));
+  }
+  return fractions;
+}
+
+// The samples x drawn again with weights exp(-steer f), f their predicted paths' colliding
+// fractions (systematic resampling, one uniform draw from the sampler's stream).
+torch::Tensor steerSamples(const torch::Tensor& x, const std::vector<double>& colliding, double steer, at::Generator& gen) {
+  const double fewest = *std::min_element(colliding.begin(), colliding.end());
+  std::vector<double> weights;
+  for (double f : colliding) weights.push_back(std::exp(-steer * (f - fewest)));
+  const double u = torch::rand({1}, gen, torch::kFloat64).item<double>();
+  return x.index_select(0, torch::tensor(systematicResample(weights, u), torch::kLong));
+}
+
 // Best-of-n: a valid path first, then the highest dense return (Diffuser's sort_by_values) or,
 // with prefer_short, the shortest.
 int selectBest(const std::vector<PathMetrics>& metrics, bool prefer_short) {
@@ -296,8 +327,12 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
     // again, `harmonize` more times, so the free states settle against the pinned ones.
     const int repeats = k_prev >= 0 ? o.harmonize : 0;
     const double w = k < o.guidance_switch * (sch.steps() - 1) ? o.late_guidance_scale : o.guidance_scale;
+    // Not after the last two steps: the last adds no noise, so copies made before it would stay copies.
+    const bool steer = o.steer > 0 && i + 2 < steps.size();
+    torch::Tensor predicted_clean;
     for (int r = 0; r <= repeats; ++r) {
       const torch::Tensor prediction = guidedPrediction(net, device, x, cond.mask, k, c, w, cfg);
+      if (steer && r == repeats) predicted_clean = applyConditioning(predictedClean(sch, info.train.prediction, x, prediction, k), cond);
       double sigma = 0;
       torch::Tensor mean = reverseMean(sch, info.train.prediction, x, prediction, k, k_prev, o.eta, sigma);
       if (guided) mean = costGuidanceStep(mean, info.normalizer, goal, weights, *world_, static_cast<double>(k - k_prev));
@@ -308,6 +343,7 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
         x = applyConditioning(std::sqrt(back) * x + std::sqrt(1.0 - back) * torch::randn({n, D, L}, gen, torch::kFloat32), cond);
       }
     }
+    if (steer) x = steerSamples(x, collidingFractions(predicted_clean, info.normalizer, *world_), o.steer, gen);
     result.steps_done = static_cast<int>(i + 1);
   }
   result.denoise_ms = elapsedMs(t_start);

@@ -42,6 +42,10 @@ void SamplerFlags::add(CLI::App& cmd, bool with_strategy) {
                                     : "Best-of-n: the valid path of highest dense return (default), or the shortest valid one (--prefer-short)");
   cmd.add_option("--harmonize", options.harmonize, "Extra noise-and-denoise passes of each step (RePaint)")
       ->capture_default_str();
+  cmd.add_option("--steer", options.steer,
+                 "Resample the n samples after each step by exp(-STEER x the fraction of colliding states of their "
+                 "predicted paths) (Feynman-Kac steering; 0: off)")
+      ->capture_default_str();
   cmd.add_option("--start-noise", options.start_noise,
                  "Fraction of the chain to run: 1 from pure noise, < 1 from the noised straight segment")
       ->capture_default_str();

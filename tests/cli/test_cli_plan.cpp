@@ -60,8 +60,11 @@ TEST(CliPlan, NoRetimeKeepsTheModelsTiming) {
   const auto r = nlohmann::json::parse(raw.output);
   EXPECT_FALSE(r["retimed"].get<bool>());
   EXPECT_EQ(r["goal_gap"], r["model_goal_gap"]);
-  // The same sample either way; re-timed, its gap is the model's before re-timing.
-  EXPECT_EQ(t["model_goal_gap"], r["goal_gap"]);
+  // The same samples either way; re-timed, each one's gap is the model's before re-timing.
+  ASSERT_EQ(t["all_samples"].size(), r["all_samples"].size());
+  for (std::size_t i = 0; i < r["all_samples"].size(); ++i) {
+    EXPECT_EQ(t["all_samples"][i]["model_goal_gap"], r["all_samples"][i]["goal_gap"]) << i;
+  }
   if (t["retimed"].get<bool>()) {
     EXPECT_NE(t["path"][10], r["path"][10]);
   }

@@ -430,6 +430,7 @@ TEST(DdpPlanner, TheExampleParameterFileConfiguresEveryPlannerItNames) {
   EXPECT_DOUBLE_EQ(ddp.getSamplerOptions().guidance_switch, 0.5);
   EXPECT_TRUE(ddp.getSamplerOptions().prefer_short);
   EXPECT_EQ(ddp.getSamplerOptions().harmonize, 3);
+  EXPECT_DOUBLE_EQ(ddp.getSamplerOptions().steer, 200.0);
   EXPECT_FALSE(ddp.getRetime());
   EXPECT_FALSE(ddp.getSamplerOptions().return_condition.has_value());
   EXPECT_NE(ddp.getSampler(), nullptr);

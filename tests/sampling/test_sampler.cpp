@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include "../support/tiny_model.h"
@@ -170,6 +171,7 @@ TEST(Sampler, BestOfNPrefersValidThenDenseReturnOrTheShortest) {
   auto& f = fixture();
   auto o = smallOptions(sampling::Strategy::CfgDense);
   o.samples = 6;
+  o.steer = 0;  // six samples of their own, no copies among them
   const auto choose = [&](bool prefer_short, const auto& key) {
     o.prefer_short = prefer_short;
     const auto r = f.sampler.sample(f.start, f.goal, o);
@@ -330,6 +332,71 @@ TEST(Sampler, LittleStartNoiseKeepsTheStraightSegment) {
   const double full = farthest(1.0);
   EXPECT_LT(little, 0.03);
   EXPECT_LT(little, 0.5 * full) << "from the segment " << little << " m, from noise " << full << " m";
+}
+
+TEST(Sampler, SystematicResamplingTakesEachSampleInProportionToItsWeight) {
+  using V = std::vector<std::int64_t>;
+  EXPECT_EQ(sampling::systematicResample({1, 0, 3, 0, 1}, 0.5), (V{0, 2, 2, 2, 4}));  // n w / sum copies each
+  EXPECT_EQ(sampling::systematicResample({2, 2, 2, 2}, 0.0), (V{0, 1, 2, 3}));        // equal weights keep all
+  EXPECT_EQ(sampling::systematicResample({2, 2, 2, 2}, 0.999), (V{0, 1, 2, 3}));
+  EXPECT_EQ(sampling::systematicResample({0, 0, 7}, 0.3), (V{2, 2, 2}));
+  EXPECT_EQ(sampling::systematicResample({0, 1}, 0.0), (V{1, 1}));  // a zero weight is never drawn
+  // 1.5 and 0.5 expected copies: the first sample once or twice, the second at most once.
+  for (double u : {0.0, 0.25, 0.5, 0.75, 0.99}) {
+    const V picks = sampling::systematicResample({3, 1}, u);
+    EXPECT_GE(std::count(picks.begin(), picks.end(), 0), 1) << u;
+  }
+}
+
+namespace {
+
+int collidingStates(const sampling::SampleResult& r, const scene::CollisionWorld& world) {
+  int colliding = 0;
+  for (const auto& path : r.paths) {
+    for (const auto& pose : path) colliding += world.inCollision(pose.position) ? 1 : 0;
+  }
+  return colliding;
+}
+
+int distinctPaths(const sampling::SampleResult& r) {
+  std::vector<std::vector<Eigen::Vector3d>> seen;
+  for (const auto& path : r.paths) {
+    std::vector<Eigen::Vector3d> positions;
+    for (const auto& pose : path) positions.push_back(pose.position);
+    if (std::find(seen.begin(), seen.end(), positions) == seen.end()) seen.push_back(positions);
+  }
+  return static_cast<int>(seen.size());
+}
+
+}  // namespace
+
+// SamplerOptions::steer: the samples whose predicted paths run through the box are replaced by
+// copies of the others after each step, so fewer states of the final samples collide.
+TEST(Sampler, SteeringReplacesSamplesHeadingIntoTheObstacle) {
+  auto& f = fixture();
+  auto o = smallOptions(sampling::Strategy::CfgDense);
+  o.samples = 8;
+  int plain = 0, steered = 0;
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    o.seed = seed;
+    o.steer = 0;
+    plain += collidingStates(f.sampler.sample(f.start, f.goal, o), *f.world);
+    o.steer = 1000;
+    steered += collidingStates(f.sampler.sample(f.start, f.goal, o), *f.world);
+  }
+  EXPECT_GT(plain, 0) << "the query does not test the steering";
+  EXPECT_LT(steered, plain);
+
+  // Without noise after the first draw (DDIM, no harmonizing), the copies stay copies.
+  o.eta = 0;
+  o.harmonize = 0;
+  o.seed = 1;
+  o.steer = 0;
+  EXPECT_EQ(distinctPaths(f.sampler.sample(f.start, f.goal, o)), 8);
+  o.steer = 1e6;
+  const auto copies = f.sampler.sample(f.start, f.goal, o);
+  EXPECT_LT(distinctPaths(copies), 8);
+  EXPECT_EQ(copies.paths.size(), 8u);
 }
 
 TEST(SamplerOptions, EndEffectorWeightDefaultsByStrategyUnlessSet) {
