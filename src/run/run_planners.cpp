@@ -89,6 +89,7 @@ bool isDiffusionRunPlanner(const std::string& name) {
 sampling::SamplerOptions loopSamplerOptions() {
   sampling::SamplerOptions o;
   o.prefer_short = false;
+  o.steer = 0.0;
   return o;
 }
 

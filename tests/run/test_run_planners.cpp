@@ -130,6 +130,7 @@ TEST(RunPlanner, DiffusionStrategiesSampleTimeIndexedPathsFromTheTcpToTheGoal) {
 // obstacles the arm then touches): the plan is the sampler's choice by return for the same seed.
 TEST(RunPlanner, TheLoopTakesTheValidPathOfHighestReturnAndShrinksItsHorizonByDefault) {
   EXPECT_FALSE(RunPlannerOptions{}.sampler.prefer_short);
+  EXPECT_EQ(RunPlannerOptions{}.sampler.steer, 0.0);  // each sample on its own in the loop
   EXPECT_EQ(RunPlannerOptions{}.min_horizon, 32);
   const scene::Scene scene = scn1();
   const auto sampler = tinySampler(scene);

@@ -30,7 +30,11 @@ std::vector<std::string> parseRunPlannerList(const std::string& list);
 bool isDiffusionRunPlanner(const std::string& name);
 
 /// The sampler's defaults with best of n by dense return (prefer_short = false), the paper's
-/// selection: the defaults of RunPlannerOptions, `ddp run` and `ddp experiment`.
+/// selection, and without particle resampling (steer = 0): the defaults of RunPlannerOptions,
+/// `ddp run` and `ddp experiment`. Resampling makes copies of the samples that avoid the
+/// obstacle, and so leaves the selection by return fewer paths of large clearance to choose
+/// from: over 18 runs per strategy in scn2 the arm touched the cuboid in up to 3 of them with
+/// it, in none without (docs/SIM.md).
 sampling::SamplerOptions loopSamplerOptions();
 
 struct RunPlannerOptions {
