@@ -47,8 +47,9 @@ for job in $(jobs -p); do wait "$job" || fail=1; done
 [ $fail -eq 0 ] || { echo "$0: a training failed; see $work/*.log" >&2; exit 1; }
 
 # Validation: 20 crossing queries drawn with the validation seed 1000 (reports use seed 1),
-# cfg-REWARD with the sampler's defaults (w = 1.2, no re-timing). The snapshot with the most valid paths wins; ties go
-# to the smaller sum of the model's own goal and start gaps.
+# cfg-REWARD with the sampler's defaults (README, "Sampling": w = 3 then 1.2, particle resampling,
+# no re-timing). The snapshot with the most valid paths wins; ties go to the smaller sum of the
+# model's own goal and start gaps.
 echo "== validation of the snapshots"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
