@@ -106,7 +106,9 @@ std::vector<std::int64_t> systematicResample(const std::vector<double>& weights,
   std::int64_t b = 0;
   for (std::int64_t j = 0; j < n; ++j) {
     const double point = (static_cast<double>(j) + u) / static_cast<double>(n) * total;
-    while (b < n - 1 && cumulative + weights[static_cast<std::size_t>(b)] <= point) cumulative += weights[static_cast<std::size_t>(b++)];
+    while (b < n - 1 && cumulative + weights[static_cast<std::size_t>(b)] <= point) {
+      cumulative += weights[static_cast<std::size_t>(b++)];
+    }
     picks.push_back(b);
   }
   return picks;

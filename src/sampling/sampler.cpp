@@ -233,7 +233,7 @@ PathMetrics scorePath(geometry::Path& path, const geometry::Pose& start, const g
 // world units). Leaving the workspace is not counted: the early, blurred predictions spill
 // over its faces wherever the path runs along one, which says nothing of the route.
 std::vector<double> collidingFractions(const torch::Tensor& x0, const model::Normalizer& normalizer,
-                                     const scene::CollisionWorld& world) {
+                                       const scene::CollisionWorld& world) {
   const torch::Tensor in = x0.to(torch::kFloat64).contiguous();
   auto a = in.accessor<double, 3>();
   std::vector<double> fractions;
@@ -332,7 +332,9 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
     torch::Tensor predicted_clean;
     for (int r = 0; r <= repeats; ++r) {
       const torch::Tensor prediction = guidedPrediction(net, device, x, cond.mask, k, c, w, cfg);
-      if (steer && r == repeats) predicted_clean = applyConditioning(predictedClean(sch, info.train.prediction, x, prediction, k), cond);
+      if (steer && r == repeats) {
+        predicted_clean = applyConditioning(predictedClean(sch, info.train.prediction, x, prediction, k), cond);
+      }
       double sigma = 0;
       torch::Tensor mean = reverseMean(sch, info.train.prediction, x, prediction, k, k_prev, o.eta, sigma);
       if (guided) mean = costGuidanceStep(mean, info.normalizer, goal, weights, *world_, static_cast<double>(k - k_prev));

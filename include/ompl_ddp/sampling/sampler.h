@@ -87,12 +87,12 @@ struct SamplerOptions {
   /// Particle resampling (Feynman-Kac steering, Singhal et al. 2025): after every denoising
   /// step but the last two, the n samples are drawn again, with replacement and systematically,
   /// with weights exp(-steer f), f the fraction of the states of a sample's predicted clean path
-  /// that are in collision (the sparse reward's -1 states). A sample heading
-  /// into an obstacle is replaced by a copy of one that is not; the later steps' noise draws
-  /// the copies apart again (the last step adds none, hence not before it). The network and its guidance are unchanged; no gradient is taken.
-  /// 0 = off (each sample denoised on its own, the paper's sampler). The default, 200 (one more
-  /// colliding state of 129 weighs 4.7 times less), was chosen on validation queries:
-  /// models/README.md, "Steering the samples".
+  /// that are in collision (the sparse reward's -1 states). A sample heading into an obstacle is
+  /// replaced by a copy of one that is not; the later steps' noise draws the copies apart again
+  /// (the last step adds none, hence not before it). The network and its guidance are
+  /// unchanged; no gradient is taken. 0 = off (each sample denoised on its own, the paper's
+  /// sampler). The default, 200 (one more colliding state of 129 weighs 4.7 times less), was
+  /// chosen on validation queries: models/README.md, "Steering the samples".
   double steer{200.0};
   std::uint64_t seed{0};
 };
