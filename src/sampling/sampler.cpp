@@ -229,8 +229,7 @@ PathMetrics scorePath(geometry::Path& path, const geometry::Pose& start, const g
 }
 
 // SamplerOptions::steer: the fraction of each predicted clean path's states (n, D, L) in
-// collision (minus the mean sparse reward), by their positions (the first three channels, in
-// world units). Leaving the workspace is not counted: the early, blurred predictions spill
+// collision (minus the mean sparse reward), by their positions (the first three channels). Leaving the workspace is not counted: the early, blurred predictions spill
 // over its faces wherever the path runs along one, which says nothing of the route.
 std::vector<double> collidingFractions(const torch::Tensor& x0, const model::Normalizer& normalizer,
                                        const scene::CollisionWorld& world) {
@@ -240,9 +239,9 @@ std::vector<double> collidingFractions(const torch::Tensor& x0, const model::Nor
   for (std::int64_t b = 0; b < in.size(0); ++b) {
     int colliding = 0;
     for (std::int64_t t = 0; t < in.size(2); ++t) {
-      Eigen::Vector3d p;
-      for (int ch = 0; ch < 3; ++ch) p[ch] = a[b][ch][t] * normalizer.scale[ch] + normalizer.offset[ch];
-      if (world.inCollision(p)) ++colliding;
+      geometry::Vector7 v = geometry::Vector7::Zero();
+      for (int ch = 0; ch < 3; ++ch) v[ch] = a[b][ch][t];
+      if (world.inCollision(normalizer.denormalize(v).head<3>())) ++colliding;
     }
     fractions.push_back(static_cast<double>(colliding) / static_cast<double>(in.size(2)));
   }
