@@ -4,7 +4,7 @@
 # validation seed (not the seed of the reported evaluation) and prints one line per snapshot.
 #   select_snapshot.sh SCENE.yaml MODEL.ckpt [STRATEGY] [QUERIES] [extra ddp eval flags...]
 set -euo pipefail
-scene=$1 model=$2 strategy=${3:-cfg-dense} queries=${4:-20}
+scene=$1 model=$2 strategy=${3:-cfg-dense} queries=${4:-100}
 shift $(( $# < 4 ? $# : 4 ))
 ddp=${DDP:-$(cd "$(dirname "$0")/.." && pwd)/build/ddp}
 reward=dense

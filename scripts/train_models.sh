@@ -6,7 +6,8 @@
 #   scripts/train_models.sh SCENE.yaml OUT_DIR
 # Work files (data set, logs, snapshots) go to OUT_DIR/work/. Environment: STEPS (training
 # steps of the dense model, default 20000), SPARSE_STEPS (of the sparse model, default 8000),
-# PATHS (data set size, default 60000), DDP (the ddp binary).
+# PATHS (data set size, default 60000), VALIDATION (validation queries a snapshot, default 100),
+# DDP (the ddp binary).
 set -euo pipefail
 [ $# -eq 2 ] || { echo "usage: $0 SCENE.yaml OUT_DIR" >&2; exit 2; }
 scene=$1 out=$2
@@ -15,6 +16,8 @@ ddp=${DDP:-$root/build/ddp}
 steps=${STEPS:-20000}
 sparse_steps=${SPARSE_STEPS:-8000}
 paths=${PATHS:-60000}
+queries=${VALIDATION:-100}
+[[ $queries =~ ^[1-9][0-9]*$ ]] || { echo "$0: VALIDATION=$queries: expected a number of queries >= 1" >&2; exit 2; }
 [ -f "$scene" ] || { echo "$0: $scene: no such scene file" >&2; exit 1; }
 [ -x "$ddp" ] || { echo "$0: $ddp: build first (sudo bash scripts/setup.sh build)" >&2; exit 1; }
 export OPENBLAS_NUM_THREADS=1
@@ -28,17 +31,23 @@ start=$(date +%s)
 recipe=(--arch eqnet --dim 64 --blocks 4 --kernel 5 --orientation progress --prediction x0
         --loss-weighting min-snr --min-snr-gamma 5 --batch 32 --lr 2e-4 --ema 0.995 --diffusion-steps 200
         --cond-dropout 0.25 --inpaint-prob 0.5 --max-inpaint 8 --pause-both 0.5 --free-pause 24
-        --free-pause-start 8 --seed 0 --threads 1 --checkpoint-every 2000)
+        --free-pause-start 8 --seed 0 --threads 1)
 
 echo "== data set ($paths straight paths)"
 [ -f "$work/data.npz" ] || "$ddp" generate --quiet --scene "$scene" --paths "$paths" --length 64 --seed 0 --out "$work/data.npz"
 
 echo "== training dense ($steps steps) and sparse ($sparse_steps steps) side by side; logs in $work/"
 # The sparse model labels states closer than 4 cm to an obstacle as collisions (--sparse-margin)
-# and trains SPARSE_STEPS (default 8000) with a snapshot every 2000: its validity peaks early.
+# and trains SPARSE_STEPS (default 8000): its validity peaks early.
 for reward in dense sparse; do
-  extra=(--steps "$steps" --snapshot-every 4000)
-  [ $reward = sparse ] && extra=(--steps "$sparse_steps" --snapshot-every 2000 --sparse-margin 0.04)
+  # Snapshots: five of the dense model (every 4000 of 20000), four of the sparse one (every 2000);
+  # a resumable checkpoint every 2000 steps (half a dense snapshot interval).
+  every=$(( (steps + 4) / 5 ))
+  extra=(--steps "$steps" --snapshot-every "$every" --checkpoint-every $(( every % 2 == 0 ? every / 2 : every )))
+  if [ $reward = sparse ]; then
+    every=$(( (sparse_steps + 3) / 4 ))
+    extra=(--steps "$sparse_steps" --snapshot-every "$every" --checkpoint-every "$every" --sparse-margin 0.04)
+  fi
   "$ddp" train --data "$work/data.npz" --reward $reward --out "$work/$reward.ckpt" "${recipe[@]}" "${extra[@]}" --resume \
     > "$work/$reward.log" 2>&1 &
 done
@@ -46,27 +55,34 @@ fail=0
 for job in $(jobs -p); do wait "$job" || fail=1; done
 [ $fail -eq 0 ] || { echo "$0: a training failed; see $work/*.log" >&2; exit 1; }
 
-# Validation: 20 crossing queries drawn with the validation seed 1000 (reports use seed 1),
-# cfg-REWARD with the sampler's defaults (README, "Sampling": w = 3 then 1.2, particle resampling,
-# no re-timing). The snapshot with the most valid paths wins; ties go to the smaller sum of the
-# model's own goal and start gaps.
-echo "== validation of the snapshots"
+# Validation: VALIDATION (default 100) crossing queries drawn with the validation seed 1000
+# (reports use seed 1), cfg-REWARD with the sampler's defaults (README, "Sampling": w = 3 then
+# 1.2, particle resampling, no re-timing). The snapshot with the most valid paths wins; ties go
+# to the smaller sum of the model's own goal and start gaps. (With 20 queries a snapshot's count
+# varies by about two queries between query sets, more than the snapshots differ: models/README.md.)
+# The two models' snapshots are validated side by side, one thread each.
+echo "== validation of the snapshots ($queries queries each)"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-for reward in dense sparse; do
-  best="" best_key=""
+validate() {
+  local reward=$1 best="" best_key="" snap row valid gaps key
+  mkdir -p "$tmp/$reward"
   for snap in "$work/$reward.ckpt".step*; do
-    cp "$snap" "$tmp/$reward.ckpt"
-    row=$("$ddp" eval --scene "$scene" --models "$tmp" --strategies cfg-$reward --queries 20 --query-seed 1000 \
-            --quiet | grep "^| cfg")
+    cp "$snap" "$tmp/$reward/$reward.ckpt"
+    row=$("$ddp" eval --scene "$scene" --models "$tmp/$reward" --strategies cfg-$reward --queries "$queries" \
+            --query-seed 1000 --quiet | grep "^| cfg")
     valid=$(echo "$row" | awk -F'|' '{split($3, a, "/"); print a[1] + 0}')
     gaps=$(echo "$row" | awk -F'|' '{printf "%.4f", $8 + $9}')
-    key=$(awk -v v="$valid" -v g="$gaps" 'BEGIN {printf "%03d %.4f", v, 1 - g}')
-    echo "  $reward ${snap##*.}: $valid/20 valid, goal + start gap $gaps m"
+    key=$(awk -v v="$valid" -v g="$gaps" 'BEGIN {printf "%04d %.4f", v, 1 - g}')
+    echo "  $reward ${snap##*.}: $valid/$queries valid, goal + start gap $gaps m"
     if [ -z "$best_key" ] || [[ "$key" > "$best_key" ]]; then best=$snap best_key=$key; fi
-    rm -f "$tmp/$reward.ckpt"
   done
   cp "$best" "$out/$reward.ckpt"
   echo "  $reward: ${best##*.} -> $out/$reward.ckpt"
-done
+}
+validate dense &
+validate sparse &
+fail=0
+for job in $(jobs -p); do wait "$job" || fail=1; done
+[ $fail -eq 0 ] || { echo "$0: a validation failed" >&2; exit 1; }
 echo "== done in $(( ($(date +%s) - start) / 60 )) min: $out/dense.ckpt, $out/sparse.ckpt"

@@ -2,7 +2,9 @@
 // input refused with its name and exit code 1.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -165,4 +167,51 @@ TEST(CliEval, PrintsATableRowPerStrategyAndWritesEveryQuery) {
   EXPECT_EQ(rows["cfg-dense"], 3);
   EXPECT_EQ(rows["cg"], 3);
   EXPECT_NE(r.output.find("| cg | " + std::to_string(valid["cg"]) + "/3 ("), std::string::npos) << r.output;
+}
+
+// scripts/train_models.sh with tiny settings: a data set, both models, every snapshot validated,
+// the chosen one copied out; run again, it resumes instead of training anew.
+TEST(TrainModelsScript, MakesBothModelsOfASceneChosenByValidationAndResumes) {
+  TempDir dir("train_models");
+  const std::string out = dir.file("out");
+  const std::string command = "STEPS=10 SPARSE_STEPS=8 PATHS=300 VALIDATION=2 DDP=" + std::string(DDP_EXE) + " bash " +
+                              sourcePath("scripts/train_models.sh") + " " + sourcePath("config/scenes/scn1.yaml") + " " + out;
+  auto r = runCommand(command);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("validation of the snapshots (2 queries each)"), std::string::npos) << r.output;
+  for (const char* snapshot : {"dense step000002:", "dense step000010:", "sparse step000002:", "sparse step000008:"}) {
+    EXPECT_NE(r.output.find(snapshot), std::string::npos) << snapshot << "\n" << r.output;
+  }
+  EXPECT_EQ(r.output.find("dense step000012"), std::string::npos) << "five dense snapshots, the last at STEPS";
+  for (const std::string reward : {"dense", "sparse"}) {
+    // The chosen snapshot, byte for byte.
+    const auto at = r.output.find("  " + reward + ": step");
+    ASSERT_NE(at, std::string::npos) << r.output;
+    const std::string snap = r.output.substr(at + reward.size() + 4, 10);
+    std::ifstream a(out + "/work/" + reward + ".ckpt." + snap, std::ios::binary), b(out + "/" + reward + ".ckpt", std::ios::binary);
+    ASSERT_TRUE(a && b) << snap;
+    EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(a), {}, std::istreambuf_iterator<char>(b), {})) << reward;
+    const auto info = runCommand(ddp("info " + out + "/" + reward + ".ckpt"));
+    ASSERT_EQ(info.exit_code, 0) << info.output;
+    EXPECT_NE(info.output.find("reward " + reward), std::string::npos) << info.output;
+    EXPECT_NE(info.output.find("network: eqnet, dim 64, 4 blocks, kernel 5"), std::string::npos) << info.output;
+  }
+  r = runCommand(command);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream log(out + "/work/dense.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), {});
+  EXPECT_NE(text.find("steps 10 -> 10"), std::string::npos) << text;
+}
+
+TEST(TrainModelsScript, RefusesBadInputByName) {
+  const std::string script = "bash " + sourcePath("scripts/train_models.sh") + " ";
+  auto r = runCommand("DDP=" + std::string(DDP_EXE) + " VALIDATION=0 " + script + sourcePath("config/scenes/scn1.yaml") + " /tmp/x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("VALIDATION=0: expected a number of queries >= 1"), std::string::npos) << r.output;
+  r = runCommand("DDP=" + std::string(DDP_EXE) + " " + script + "/nonexistent/scene.yaml /tmp/x");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/nonexistent/scene.yaml: no such scene file"), std::string::npos) << r.output;
+  r = runCommand(script + "only-one-argument");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("usage:"), std::string::npos) << r.output;
 }
