@@ -57,28 +57,43 @@ for job in $(jobs -p); do wait "$job" || fail=1; done
 
 # Validation: VALIDATION (default 100) crossing queries drawn with the validation seed 1000
 # (reports use seed 1), cfg-REWARD with the sampler's defaults (README, "Sampling": w = 3 then
-# 1.2, particle resampling, no re-timing). The snapshot with the most valid paths wins; ties go
-# to the smaller sum of the model's own goal and start gaps. (With 20 queries a snapshot's count
-# varies by about two queries between query sets, more than the snapshots differ: models/README.md.)
-# The two models' snapshots are validated side by side, one thread each.
+# 1.2, particle resampling, no re-timing). Of the snapshots within 2 % of the queries of the most
+# valid one, the one with the smallest sum of the model's own goal and start gaps wins: validity
+# alone ranks snapshots by noise (a query or two of 100) and would trade a centimetre of jump
+# for it (models/README.md has the measurements). Each snapshot's result is kept beside it
+# (SNAPSHOT.valN), so a rerun only evaluates new or rewritten snapshots. The two models' snapshots are
+# validated side by side, one thread each.
 echo "== validation of the snapshots ($queries queries each)"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 validate() {
-  local reward=$1 best="" best_key="" snap row valid gaps key
+  local reward=$1 snap row valid gaps results="" best pick floor
   mkdir -p "$tmp/$reward"
   for snap in "$work/$reward.ckpt".step*; do
-    cp "$snap" "$tmp/$reward/$reward.ckpt"
-    row=$("$ddp" eval --scene "$scene" --models "$tmp/$reward" --strategies cfg-$reward --queries "$queries" \
-            --query-seed 1000 --quiet | grep "^| cfg")
-    valid=$(echo "$row" | awk -F'|' '{split($3, a, "/"); print a[1] + 0}')
-    gaps=$(echo "$row" | awk -F'|' '{printf "%.4f", $8 + $9}')
-    key=$(awk -v v="$valid" -v g="$gaps" 'BEGIN {printf "%04d %.4f", v, 1 - g}')
+    case $snap in *.val*) continue ;; esac
+    [ -f "$snap" ] || { echo "$0: no snapshot of the $reward model in $work" >&2; return 1; }
+    if [ ! -s "$snap.val$queries" ] || [ "$snap.val$queries" -ot "$snap" ]; then
+      cp "$snap" "$tmp/$reward/$reward.ckpt"
+      row=$("$ddp" eval --scene "$scene" --models "$tmp/$reward" --strategies cfg-$reward --queries "$queries" \
+              --query-seed 1000 --quiet | grep "^| cfg")
+      valid=$(echo "$row" | awk -F'|' '{split($3, a, "/"); print a[1] + 0}')
+      gaps=$(echo "$row" | awk -F'|' '{printf "%.4f", $8 + $9}')
+      echo "$valid $gaps" > "$snap.val$queries"
+    fi
+    read -r valid gaps < "$snap.val$queries"
     echo "  $reward ${snap##*.}: $valid/$queries valid, goal + start gap $gaps m"
-    if [ -z "$best_key" ] || [[ "$key" > "$best_key" ]]; then best=$snap best_key=$key; fi
+    results+="$snap $valid $gaps"$'\n'
   done
-  cp "$best" "$out/$reward.ckpt"
-  echo "  $reward: ${best##*.} -> $out/$reward.ckpt"
+  best=$(printf '%s' "$results" | awk -v n="$queries" '
+    { snap[NR] = $1; valid[NR] = $2; gaps[NR] = $3; if ($2 > top) top = $2 }
+    END {
+      floor = top - 2 * n / 100
+      for (i = 1; i <= NR; ++i) if (valid[i] >= floor && (pick == 0 || gaps[i] < gaps[pick])) pick = i
+      printf "%s %.1f", snap[pick], floor
+    }')
+  pick=${best% *} floor=${best#* }
+  cp "$pick" "$out/$reward.ckpt"
+  echo "  $reward: ${pick##*.} -> $out/$reward.ckpt (the smallest gaps of those with at least $floor of $queries valid)"
 }
 validate dense &
 validate sparse &

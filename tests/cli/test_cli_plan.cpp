@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -201,6 +203,34 @@ TEST(TrainModelsScript, MakesBothModelsOfASceneChosenByValidationAndResumes) {
   std::ifstream log(out + "/work/dense.log");
   const std::string text((std::istreambuf_iterator<char>(log)), {});
   EXPECT_NE(text.find("steps 10 -> 10"), std::string::npos) << text;
+}
+
+// The choice, from validation results kept beside the snapshots (valid of 100, gap sum in m; a
+// rerun reads them instead of evaluating): within 2 % of the most valid, the smallest gaps.
+TEST(TrainModelsScript, ChoosesTheSmallestGapsWithinTwoPercentOfTheMostValid) {
+  TempDir dir("train_models_choice");
+  const std::string out = dir.file("out");
+  const std::string script = "STEPS=10 SPARSE_STEPS=8 PATHS=300 DDP=" + std::string(DDP_EXE) + " bash " +
+                             sourcePath("scripts/train_models.sh") + " " + sourcePath("config/scenes/scn1.yaml") + " " + out;
+  ASSERT_EQ(runCommand("VALIDATION=1 " + script).exit_code, 0);
+  const std::map<std::string, std::string> results = {
+      {"dense.ckpt.step000002", "100 0.0569"}, {"dense.ckpt.step000004", "100 0.0263"},
+      {"dense.ckpt.step000006", "99 0.0178"},  {"dense.ckpt.step000008", "97 0.0100"},  // 97 < 100 - 2: out
+      {"dense.ckpt.step000010", "98 0.0145"},                                            // 98: in, smallest gaps
+      {"sparse.ckpt.step000002", "100 0.05"},  {"sparse.ckpt.step000004", "99 0.04"},
+      {"sparse.ckpt.step000006", "95 0.01"},   {"sparse.ckpt.step000008", "97 0.03"}};
+  for (const auto& [snapshot, line] : results) {
+    const std::string file = out + "/work/" + snapshot + ".val100";
+    std::ofstream(file) << line << "\n";
+    // Newer than the snapshot the resumed training rewrites at its last step, so it is read too.
+    std::filesystem::last_write_time(file, std::filesystem::file_time_type::clock::now() + std::chrono::hours(1));
+  }
+  const auto r = runCommand("VALIDATION=100 " + script);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("dense step000008: 97/100 valid, goal + start gap 0.0100 m"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("  dense: step000010 -> "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("  sparse: step000004 -> "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at least 98.0 of 100 valid"), std::string::npos) << r.output;
 }
 
 TEST(TrainModelsScript, RefusesBadInputByName) {
