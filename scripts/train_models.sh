@@ -61,8 +61,9 @@ for job in $(jobs -p); do wait "$job" || fail=1; done
 # valid one, the one with the smallest sum of the model's own goal and start gaps wins: validity
 # alone ranks snapshots by noise (a query or two of 100) and would trade a centimetre of jump
 # for it (models/README.md has the measurements). Each snapshot's result is kept beside it
-# (SNAPSHOT.valN), so a rerun only evaluates new or rewritten snapshots. The two models' snapshots are
-# validated side by side, one thread each.
+# (SNAPSHOT.valN): a rerun evaluates only snapshots newer than their result, or all of them
+# when the ddp binary is newer (a changed sampler). The two models' snapshots are validated
+# side by side, one thread each.
 echo "== validation of the snapshots ($queries queries each)"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -72,7 +73,7 @@ validate() {
   for snap in "$work/$reward.ckpt".step*; do
     case $snap in *.val*) continue ;; esac
     [ -f "$snap" ] || { echo "$0: no snapshot of the $reward model in $work" >&2; return 1; }
-    if [ ! -s "$snap.val$queries" ] || [ "$snap.val$queries" -ot "$snap" ]; then
+    if [ ! -s "$snap.val$queries" ] || [ "$snap.val$queries" -ot "$snap" ] || [ "$snap.val$queries" -ot "$ddp" ]; then
       cp "$snap" "$tmp/$reward/$reward.ckpt"
       row=$("$ddp" eval --scene "$scene" --models "$tmp/$reward" --strategies cfg-$reward --queries "$queries" \
               --query-seed 1000 --quiet | grep "^| cfg")

@@ -206,7 +206,8 @@ TEST(TrainModelsScript, MakesBothModelsOfASceneChosenByValidationAndResumes) {
 }
 
 // The choice, from validation results kept beside the snapshots (valid of 100, gap sum in m; a
-// rerun reads them instead of evaluating): within 2 % of the most valid, the smallest gaps.
+// rerun reads them instead of evaluating unless the ddp binary is newer): within 2 % of the most
+// valid, the smallest gaps.
 TEST(TrainModelsScript, ChoosesTheSmallestGapsWithinTwoPercentOfTheMostValid) {
   TempDir dir("train_models_choice");
   const std::string out = dir.file("out");
@@ -231,6 +232,17 @@ TEST(TrainModelsScript, ChoosesTheSmallestGapsWithinTwoPercentOfTheMostValid) {
   EXPECT_NE(r.output.find("  dense: step000010 -> "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("  sparse: step000004 -> "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("at least 98.0 of 100 valid"), std::string::npos) << r.output;
+
+  // Results older than the ddp binary (a changed sampler) are evaluated again.
+  const auto binary_time = std::filesystem::last_write_time(DDP_EXE);
+  for (const auto& [snapshot, line] : results) {
+    const std::string file = out + "/work/" + snapshot + ".val1";
+    std::ofstream(file) << "1 0.0001\n";
+    std::filesystem::last_write_time(file, binary_time - std::chrono::hours(1));
+  }
+  const auto again = runCommand("VALIDATION=1 " + script);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(again.output.find("goal + start gap 0.0001 m"), std::string::npos) << again.output;
 }
 
 TEST(TrainModelsScript, RefusesBadInputByName) {
