@@ -229,8 +229,9 @@ PathMetrics scorePath(geometry::Path& path, const geometry::Pose& start, const g
 }
 
 // SamplerOptions::steer: the fraction of each predicted clean path's states (n, D, L) in
-// collision (minus the mean sparse reward), by their positions (the first three channels). Leaving the workspace is not counted: the early, blurred predictions spill
-// over its faces wherever the path runs along one, which says nothing of the route.
+// collision (minus the mean sparse reward), by their positions (the first three channels).
+// Leaving the workspace is not counted: the early, blurred predictions spill over its faces
+// wherever the path runs along one, which says nothing of the route.
 std::vector<double> collidingFractions(const torch::Tensor& x0, const model::Normalizer& normalizer,
                                        const scene::CollisionWorld& world) {
   const torch::Tensor in = x0.to(torch::kFloat64).contiguous();
