@@ -25,80 +25,39 @@ work=$out/work
 mkdir -p "$work"
 start=$(date +%s)
 
-# The recipe (models/README.md): straight lines of 65 states, the Eq-Net over positions,
-# orientations by progress, x0 prediction with min-SNR weighting, pauses at one or both ends
-# and free waits at both.
-recipe=(--arch eqnet --dim 64 --blocks 4 --kernel 5 --orientation progress --prediction x0
-        --loss-weighting min-snr --min-snr-gamma 5 --batch 32 --lr 2e-4 --ema 0.995 --diffusion-steps 200
-        --cond-dropout 0.25 --inpaint-prob 0.5 --max-inpaint 8 --pause-both 0.5 --free-pause 24
-        --free-pause-start 8 --seed 0 --threads 1)
-
 echo "== data set ($paths straight paths)"
 [ -f "$work/data.npz" ] || "$ddp" generate --quiet --scene "$scene" --paths "$paths" --length 64 --seed 0 --out "$work/data.npz"
 
+# The recipe is ddp train's defaults (models/README.md, "The recipe"); the two models differ
+# only in their steps and, for the sparse one, a 4 cm margin in its labels. Each keeps five
+# (dense) or four (sparse) snapshots for the choice below and a resumable checkpoint every
+# snapshot (sparse) or half snapshot (dense).
 echo "== training dense ($steps steps) and sparse ($sparse_steps steps) side by side; logs in $work/"
-# The sparse model labels states closer than 4 cm to an obstacle as collisions (--sparse-margin)
-# and trains SPARSE_STEPS (default 8000): its validity peaks early.
-for reward in dense sparse; do
-  # Snapshots: five of the dense model (every 4000 of 20000), four of the sparse one (every 2000);
-  # a resumable checkpoint every 2000 steps (half a dense snapshot interval).
-  every=$(( (steps + 4) / 5 ))
-  extra=(--steps "$steps" --snapshot-every "$every" --checkpoint-every $(( every % 2 == 0 ? every / 2 : every )))
-  if [ $reward = sparse ]; then
-    every=$(( (sparse_steps + 3) / 4 ))
-    extra=(--steps "$sparse_steps" --snapshot-every "$every" --checkpoint-every "$every" --sparse-margin 0.04)
-  fi
-  "$ddp" train --data "$work/data.npz" --reward $reward --out "$work/$reward.ckpt" "${recipe[@]}" "${extra[@]}" --resume \
-    > "$work/$reward.log" 2>&1 &
-done
+dense_every=$(( (steps + 4) / 5 ))
+sparse_every=$(( (sparse_steps + 3) / 4 ))
+"$ddp" train --data "$work/data.npz" --reward dense --out "$work/dense.ckpt" --steps "$steps" \
+  --snapshot-every "$dense_every" --checkpoint-every $(( dense_every % 2 == 0 ? dense_every / 2 : dense_every )) --resume \
+  > "$work/dense.log" 2>&1 &
+"$ddp" train --data "$work/data.npz" --reward sparse --out "$work/sparse.ckpt" --steps "$sparse_steps" --sparse-margin 0.04 \
+  --snapshot-every "$sparse_every" --checkpoint-every "$sparse_every" --resume \
+  > "$work/sparse.log" 2>&1 &
 fail=0
 for job in $(jobs -p); do wait "$job" || fail=1; done
 [ $fail -eq 0 ] || { echo "$0: a training failed; see $work/*.log" >&2; exit 1; }
 
-# Validation: VALIDATION (default 100) crossing queries drawn with the validation seed 1000
-# (reports use seed 1), cfg-REWARD with the sampler's defaults (README, "Sampling": w = 3 then
-# 1.2, particle resampling, no re-timing). Of the snapshots within 2 % of the queries of the most
-# valid one, the one with the smallest sum of the model's own goal and start gaps wins: validity
-# alone ranks snapshots by noise (a query or two of 100) and would trade a centimetre of jump
-# for it (models/README.md has the measurements). Each snapshot's result is kept beside it
-# (SNAPSHOT.valN): a rerun evaluates only snapshots newer than their result, or all of them
-# when the ddp binary is newer (a changed sampler). The two models' snapshots are validated
-# side by side, one thread each.
+# The choice of each model's snapshot by validation (ddp select: VALIDATION crossing queries of
+# the validation seed 1000, cfg-REWARD with the sampler's defaults; of the snapshots within 2 %
+# of the queries of the most valid, the smallest jumps into the pinned states). Each result is
+# kept beside its snapshot, so a rerun plans only what changed. Side by side, one thread each.
 echo "== validation of the snapshots ($queries queries each)"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-validate() {
-  local reward=$1 snap row valid gaps results="" best pick floor
-  mkdir -p "$tmp/$reward"
-  for snap in "$work/$reward.ckpt".step*; do
-    case $snap in *.val*) continue ;; esac
-    [ -f "$snap" ] || { echo "$0: no snapshot of the $reward model in $work" >&2; return 1; }
-    if [ ! -s "$snap.val$queries" ] || [ "$snap.val$queries" -ot "$snap" ] || [ "$snap.val$queries" -ot "$ddp" ]; then
-      cp "$snap" "$tmp/$reward/$reward.ckpt"
-      row=$("$ddp" eval --scene "$scene" --models "$tmp/$reward" --strategies cfg-$reward --queries "$queries" \
-              --query-seed 1000 --quiet | grep "^| cfg")
-      valid=$(echo "$row" | awk -F'|' '{split($3, a, "/"); print a[1] + 0}')
-      gaps=$(echo "$row" | awk -F'|' '{printf "%.4f", $8 + $9}')
-      echo "$valid $gaps" > "$snap.val$queries"
-    fi
-    read -r valid gaps < "$snap.val$queries"
-    echo "  $reward ${snap##*.}: $valid/$queries valid, goal + start gap $gaps m"
-    results+="$snap $valid $gaps"$'\n'
-  done
-  best=$(printf '%s' "$results" | awk -v n="$queries" '
-    { snap[NR] = $1; valid[NR] = $2; gaps[NR] = $3; if ($2 > top) top = $2 }
-    END {
-      floor = top - 2 * n / 100
-      for (i = 1; i <= NR; ++i) if (valid[i] >= floor && (pick == 0 || gaps[i] < gaps[pick])) pick = i
-      printf "%s %.1f", snap[pick], floor
-    }')
-  pick=${best% *} floor=${best#* }
-  cp "$pick" "$out/$reward.ckpt"
-  echo "  $reward: ${pick##*.} -> $out/$reward.ckpt (the smallest gaps of those with at least $floor of $queries valid)"
-}
-validate dense &
-validate sparse &
+for reward in dense sparse; do
+  snapshots=()
+  for f in "$work/$reward.ckpt".step*; do case $f in *.val*) ;; *) snapshots+=("$f") ;; esac; done
+  "$ddp" select --scene "$scene" --strategy "cfg-$reward" --queries "$queries" --query-seed 1000 --quiet \
+    --out "$out/$reward.ckpt" "${snapshots[@]}" > "$work/select-$reward.log" 2>&1 &
+done
 fail=0
 for job in $(jobs -p); do wait "$job" || fail=1; done
+cat "$work/select-dense.log" "$work/select-sparse.log"
 [ $fail -eq 0 ] || { echo "$0: a validation failed" >&2; exit 1; }
 echo "== done in $(( ($(date +%s) - start) / 60 )) min: $out/dense.ckpt, $out/sparse.ckpt"

@@ -6,10 +6,12 @@ ompl_ddp_library(ompl_ddp_model
   config.cpp
   compute.cpp
   model_description.cpp
+  model_json.cpp
   network.cpp
   normalizer.cpp
   schedule.cpp
   trainer.cpp
+  training_data.cpp
 )
 target_include_directories(ompl_ddp_model PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ompl_ddp_model PUBLIC ompl_ddp_data ompl_ddp_scene

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ompl_ddp/model/model_json.h"
 #include "ompl_ddp/util/atomic_file.h"
 #include "torch_model.h"
 
@@ -23,139 +24,38 @@ std::vector<std::string> stateLayout(OrientationMode mode) {
   return {"x", "y", "z", "qx", "qy", "qz", "qw"};
 }
 
-nlohmann::json infoToJson(const ModelInfo& i) {
-  nlohmann::json j;
-  j["network"] = {{"architecture", toString(i.network.architecture)},
-                  {"state_dim", i.network.state_dim},     {"base_dim", i.network.base_dim},
-                  {"dim_mults", i.network.dim_mults},     {"blocks", i.network.blocks},
-                  {"kernel", i.network.kernel},           {"groups", i.network.groups},
-                  {"mask_channel", i.network.mask_channel}};
-  j["train"] = {{"diffusion_steps", i.train.diffusion_steps}, {"batch", i.train.batch},
-                {"learning_rate", i.train.learning_rate},     {"ema_decay", i.train.ema_decay},
-                {"cond_dropout", i.train.cond_dropout},       {"inpaint_prob", i.train.inpaint_prob},
-                {"max_inpaint", i.train.max_inpaint},         {"inpaint_style", "pause"},
-                {"pause_both", i.train.pause_both},           {"prediction", toString(i.train.prediction)},
-                {"loss_weighting", toString(i.train.loss_weighting)}, {"min_snr_gamma", i.train.min_snr_gamma},
-                {"cosine_lr", i.train.cosine_lr},             {"max_free_pause", i.train.max_free_pause},
-                {"max_free_pause_start", i.train.max_free_pause_start},
-                {"part_prob", i.train.part_prob},             {"min_part", i.train.min_part},
-                {"sparse_margin", i.train.sparse_margin},
-                {"seed", i.train.seed}};
+// The keys beside the field lists: constants this build reads only with their one value, and
+// the state layout that follows from the orientation mode.
+nlohmann::json infoToJson(const ModelInfo& info) {
+  nlohmann::json j = info;
+  j["train"]["inpaint_style"] = "pause";
   j["schedule"] = "cosine";
-  j["normalizer"] = {{"offset", std::vector<double>(i.normalizer.offset.data(), i.normalizer.offset.data() + 7)},
-                     {"scale", std::vector<double>(i.normalizer.scale.data(), i.normalizer.scale.data() + 7)}};
-  j["reward"] = scene::toString(i.reward);
-  j["return_scale"] = i.return_scale;
-  j["train_length"] = i.train_length;
-  j["scene"] = {{"name", i.scene_name}, {"geometry_hash", scene::formatHash(i.scene_hash)}};
-  j["steps"] = i.steps;
-  j["train_seconds"] = i.train_seconds;
-  j["loss"] = i.loss;
-  j["parameters"] = i.parameters;
-  j["data_file"] = i.data_file;
-  j["command"] = i.command;
-  j["orientation"] = toString(i.orientation);
-  j["state_layout"] = stateLayout(i.orientation);
+  j["state_layout"] = stateLayout(info.orientation);
   return j;
 }
 
 ModelInfo infoFromJson(const nlohmann::json& j) {
-  ModelInfo i;
-  const auto& n = j.at("network");
-  // Fields added after the first checkpoints: absent means the value those files were made with.
-  i.network.architecture = architectureFromString(n.value("architecture", "unet"));
-  i.network.blocks = n.value("blocks", 6);
-  i.network.state_dim = n.at("state_dim").get<int>();
-  i.network.base_dim = n.at("base_dim").get<int>();
-  i.network.dim_mults = n.at("dim_mults").get<std::vector<int>>();
-  i.network.kernel = n.at("kernel").get<int>();
-  i.network.groups = n.at("groups").get<int>();
-  i.network.mask_channel = n.at("mask_channel").get<bool>();
-  const auto& t = j.at("train");
-  i.train.diffusion_steps = t.at("diffusion_steps").get<int>();
-  i.train.batch = t.at("batch").get<int>();
-  i.train.learning_rate = t.at("learning_rate").get<double>();
-  i.train.ema_decay = t.at("ema_decay").get<double>();
-  i.train.cond_dropout = t.at("cond_dropout").get<double>();
-  i.train.inpaint_prob = t.at("inpaint_prob").get<double>();
-  i.train.max_inpaint = t.at("max_inpaint").get<int>();
-  i.train.pause_both = t.value("pause_both", 0.0);  // absent in checkpoints written before the option
-  if (t.at("inpaint_style").get<std::string>() != "pause") throw std::invalid_argument("unknown inpaint_style");
-  i.train.seed = t.at("seed").get<std::uint64_t>();
-  i.train.prediction = predictionFromString(t.value("prediction", "eps"));
-  i.train.loss_weighting = lossWeightingFromString(t.value("loss_weighting", "uniform"));
-  i.train.min_snr_gamma = t.value("min_snr_gamma", 5.0);
-  i.train.cosine_lr = t.value("cosine_lr", false);
-  i.train.max_free_pause = t.value("max_free_pause", 0);
-  i.train.max_free_pause_start = t.value("max_free_pause_start", 0);
-  i.train.part_prob = t.value("part_prob", 0.0);  // absent in checkpoints written before the option
-  i.train.min_part = t.value("min_part", 0.2);
-  i.train.sparse_margin = t.value("sparse_margin", 0.0);
-  i.orientation = orientationModeFromString(j.value("orientation", "model"));
-  const auto off = j.at("normalizer").at("offset").get<std::vector<double>>();
-  const auto sc = j.at("normalizer").at("scale").get<std::vector<double>>();
-  if (off.size() != 7 || sc.size() != 7) throw std::invalid_argument("normalizer needs 7 offsets and 7 scales");
-  for (int k = 0; k < 7; ++k) {
-    if (!std::isfinite(off[static_cast<std::size_t>(k)]) || !(sc[static_cast<std::size_t>(k)] > 0)) {
-      throw std::invalid_argument("normalizer channel " + std::to_string(k) + " is invalid");
-    }
-    i.normalizer.offset[k] = off[static_cast<std::size_t>(k)];
-    i.normalizer.scale[k] = sc[static_cast<std::size_t>(k)];
-  }
-  if (j.at("schedule").get<std::string>() != "cosine") throw std::invalid_argument("unknown schedule");
-  i.reward = scene::rewardTypeFromString(j.at("reward").get<std::string>());
-  i.return_scale = j.at("return_scale").get<double>();
-  i.train_length = j.at("train_length").get<int>();
-  i.scene_name = j.at("scene").at("name").get<std::string>();
-  i.scene_hash = std::stoull(j.at("scene").at("geometry_hash").get<std::string>(), nullptr, 16);
-  i.steps = j.at("steps").get<std::int64_t>();
-  i.train_seconds = j.at("train_seconds").get<double>();
-  i.loss = j.at("loss").get<double>();
-  i.parameters = j.at("parameters").get<std::int64_t>();
-  i.data_file = j.at("data_file").get<std::string>();
-  i.command = j.at("command").get<std::string>();
-  // Sizes that a network can actually be built with; anything else is a corrupt header.
   const auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
-  const int dims = static_cast<int>(stateLayout(i.orientation).size());
-  if (i.network.state_dim != dims) {
-    bad("state_dim " + std::to_string(i.network.state_dim) + " with orientation '" + toString(i.orientation) + "' (needs " +
+  if (j.at("schedule").get<std::string>() != "cosine") bad("unknown schedule");
+  if (j.at("train").at("inpaint_style").get<std::string>() != "pause") bad("unknown inpaint_style");
+  const ModelInfo info = j.get<ModelInfo>();
+  // Sizes that a network can actually be built with; anything else is a corrupt header.
+  const int dims = static_cast<int>(stateLayout(info.orientation).size());
+  if (info.network.state_dim != dims) {
+    bad("state_dim " + std::to_string(info.network.state_dim) + " with orientation '" + toString(info.orientation) + "' (needs " +
         std::to_string(dims) + ")");
   }
-  if (i.network.blocks < 0 || i.network.blocks > 64) bad("blocks must be in [0, 64]");
-  if (!(i.train.min_snr_gamma > 0) || !std::isfinite(i.train.min_snr_gamma)) bad("min_snr_gamma must be positive");
-  if (i.network.base_dim < 2 || i.network.base_dim > 1024) bad("base_dim out of range");
-  if (i.network.dim_mults.empty() || i.network.dim_mults.size() > 6) bad("dim_mults must have 1..6 entries");
-  for (int m : i.network.dim_mults) {
-    if (m < 1 || m > 64) bad("dim_mults entries must be in [1, 64]");
-  }
-  if (i.network.kernel < 1 || i.network.kernel > 31 || i.network.kernel % 2 == 0) bad("kernel must be odd, in [1, 31]");
-  if (i.network.groups < 1 || i.network.groups > 64) bad("groups out of range");
-  if (i.network.architecture == Architecture::TemporalUnet) {
-    for (int m : i.network.dim_mults) {
-      const int ch = m * i.network.base_dim;
-      if (ch % std::min(i.network.groups, ch) != 0) bad("channels " + std::to_string(ch) + " not divisible by groups");
-    }
-    if (i.network.base_dim % std::min(i.network.groups, i.network.base_dim) != 0) bad("base_dim not divisible by groups");
-  }
-  // A bound on the network's size before anything is allocated: a corrupt header must not
-  // make the loader build a network of gigabytes.
-  double estimate = 0;
-  if (i.network.architecture == Architecture::EqNet) {
-    const double c = i.network.base_dim;
-    estimate = 2.0 * i.network.kernel * c * c * (i.network.blocks + 1);
-  } else {
-    int previous = i.network.state_dim + 1;
-    for (int m : i.network.dim_mults) {
-      const double c = static_cast<double>(m) * i.network.base_dim;
-      estimate += 4.0 * i.network.kernel * (previous * c + 3.0 * c * c);
-      previous = static_cast<int>(c);
+  info.network.validate();
+  for (int k = 0; k < 7; ++k) {
+    if (!std::isfinite(info.normalizer.offset[k]) || !(info.normalizer.scale[k] > 0)) {
+      bad("normalizer channel " + std::to_string(k) + " is invalid");
     }
   }
-  if (estimate > 5e7) bad("network sizes imply about " + std::to_string(static_cast<long long>(estimate)) + " parameters (limit 5e7)");
-  if (i.train.diffusion_steps < 1 || i.train.diffusion_steps > 100000) bad("diffusion_steps out of range");
-  if (!(i.return_scale > 0) || !std::isfinite(i.return_scale)) bad("return_scale must be positive");
-  if (i.train_length < 1 || i.train_length > 4096) bad("train_length out of range");
-  return i;
+  if (!(info.train.min_snr_gamma > 0) || !std::isfinite(info.train.min_snr_gamma)) bad("min_snr_gamma must be positive");
+  if (info.train.diffusion_steps < 1 || info.train.diffusion_steps > 100000) bad("diffusion_steps out of range");
+  if (!(info.return_scale > 0) || !std::isfinite(info.return_scale)) bad("return_scale must be positive");
+  if (info.train_length < 1 || info.train_length > 4096) bad("train_length out of range");
+  return info;
 }
 
 torch::Tensor toCpuFloat(const torch::Tensor& t) { return t.detach().to(torch::kCPU, torch::kFloat32).contiguous(); }
@@ -313,9 +213,9 @@ std::shared_ptr<const DiffusionModel> DiffusionModel::load(const std::string& pa
 }
 
 void DiffusionModel::checkScene(const scene::Scene& scene) const {
-  if (scene.geometryHash() != info_.scene_hash) {
-    throw CheckpointError(path_ + ": trained for scene '" + info_.scene_name + "' (geometry " +
-                          scene::formatHash(info_.scene_hash) + "), not for scene '" + scene.name + "' (geometry " +
+  if (scene.geometryHash() != info_.scene.geometry_hash) {
+    throw CheckpointError(path_ + ": trained for scene '" + info_.scene.name + "' (geometry " +
+                          scene::formatHash(info_.scene.geometry_hash) + "), not for scene '" + scene.name + "' (geometry " +
                           scene::formatHash(scene.geometryHash()) + ") from " + scene.source);
   }
 }

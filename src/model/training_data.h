@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include "ompl_ddp/data/dataset.h"
+#include "ompl_ddp/model/config.h"
 #include "ompl_ddp/model/normalizer.h"
 #include "ompl_ddp/scene/reward.h"
 
@@ -40,5 +41,19 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const Traini
                                                                   const torch::Tensor& free_pause_start = {},
                                                                   const torch::Tensor& part_from = {},
                                                                   const torch::Tensor& part_to = {});
+
+/// One training batch: the clean paths, their conditions and known states, and the draws of the
+/// forward process (noise level k and noise for each path, and whether its condition is kept).
+struct TrainingBatch {
+  torch::Tensor x0;              // (B, D, L)
+  torch::Tensor condition;       // (B, 1) scaled returns
+  torch::Tensor known;           // (B, 1, L) bool
+  torch::Tensor level;           // (B) long: k in [0, K)
+  torch::Tensor noise;           // (B, D, L)
+  torch::Tensor keep_condition;  // (B, 1) float: 0 where the condition is dropped
+};
+
+/// A batch of `c.batch` paths drawn from `gen` with the pauses of TrainConfig (see pausedBatch).
+TrainingBatch drawBatch(const TrainingData& td, const TrainConfig& c, at::Generator& gen);
 
 }  // namespace ompl_ddp::model

@@ -71,4 +71,8 @@ Scene sceneFromJson(const json& j) {
   return s;
 }
 
+void to_json(nlohmann::json& j, RewardType type) { j = toString(type); }
+
+void from_json(const nlohmann::json& j, RewardType& type) { type = rewardTypeFromString(j.get<std::string>()); }
+
 }  // namespace ompl_ddp::scene

@@ -6,6 +6,7 @@
 #include "cli.h"
 #include "ompl_ddp/model/compute.h"
 #include "ompl_ddp/model/model.h"
+#include "ompl_ddp/model/model_json.h"
 #include "ompl_ddp/model/trainer.h"
 #include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/progress.h"
@@ -27,12 +28,22 @@ std::vector<int> parseMults(const std::string& text) {
   return out;
 }
 
+std::string joinMults(const std::vector<int>& mults) {
+  std::string text;
+  for (int m : mults) text += (text.empty() ? "" : ",") + std::to_string(m);
+  return text;
+}
+
 void addTrain(CLI::App& app, const std::string& command_line) {
+  // The flags' defaults are TrainOptions' own: the shipped recipe.
   struct Options {
     model::TrainOptions t;
-    std::string reward = "dense";
-    std::string mults = "1,2,4";
-    std::string architecture = "unet", prediction = "eps", weighting = "uniform", orientation = "model";
+    std::string reward{scene::toString(t.reward)};
+    std::string mults{joinMults(t.network.dim_mults)};
+    std::string architecture{model::toString(t.network.architecture)};
+    std::string prediction{model::toString(t.train.prediction)};
+    std::string weighting{model::toString(t.train.loss_weighting)};
+    std::string orientation{model::toString(t.orientation)};
     bool quiet = false;
   };
   auto opt = std::make_shared<Options>();
@@ -88,7 +99,7 @@ void addTrain(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--checkpoint-every", opt->t.checkpoint_every, "Steps between checkpoints")->capture_default_str();
   cmd->add_option("--snapshot-every", opt->t.snapshot_every, "Keep a copy of the model every N steps as OUT.stepN (0 = none)")->capture_default_str();
   cmd->add_option("--device", opt->t.device, "torch device: cpu, cuda, cuda:1")->capture_default_str();
-  cmd->add_option("--threads", opt->t.threads, "torch threads (1 trains as fast as 2 here, README \"Speed and threads\"; 0 = libtorch's default)")->capture_default_str();
+  cmd->add_option("--threads", opt->t.threads, "torch threads (1 trains as fast as 2 here, docs/SPEED.md; 0 = libtorch's default)")->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "No progress bar");
   cmd->callback([opt, command_line]() {
     try {
@@ -113,10 +124,9 @@ void addTrain(CLI::App& app, const std::string& command_line) {
 
 void printModelInfo(const std::string& path) {
   const model::ModelInfo i = model::readModelInfo(path);
-  std::string mults;
-  for (int m : i.network.dim_mults) mults += (mults.empty() ? "" : ",") + std::to_string(m);
+  const std::string mults = joinMults(i.network.dim_mults);
   std::printf("%s\n  scene '%s' (geometry %s), reward %s, return scale %.4f, trained on T = %d\n", path.c_str(),
-              i.scene_name.c_str(), scene::formatHash(i.scene_hash).c_str(), scene::toString(i.reward), i.return_scale,
+              i.scene.name.c_str(), scene::formatHash(i.scene.geometry_hash).c_str(), scene::toString(i.reward), i.return_scale,
               i.train_length);
   if (i.network.architecture == model::Architecture::EqNet) {
     std::printf("  network: eqnet, dim %d, %d blocks, kernel %d (receptive field %d states), %lld parameters; K = %d cosine\n",
@@ -136,6 +146,10 @@ void printModelInfo(const std::string& path) {
               i.train.max_free_pause, i.train.max_free_pause_start);
   if (i.train.part_prob > 0) std::printf("  parts of lines: %g of the paths, >= %g of their line\n", i.train.part_prob, i.train.min_part);
   if (i.train.sparse_margin > 0) std::printf("  sparse reward margin: %g m\n", i.train.sparse_margin);
+  const std::vector<std::string> differences = model::differencesFromRecipe(i);
+  std::string recipe = differences.empty() ? "the shipped recipe (the defaults of ddp train)" : "the shipped recipe except";
+  for (std::size_t k = 0; k < differences.size(); ++k) recipe += (k == 0 ? " " : ", ") + differences[k];
+  std::printf("  recipe: %s\n", recipe.c_str());
   std::printf("  data: %s\n  command: %s\n", i.data_file.c_str(), i.command.c_str());
 }
 

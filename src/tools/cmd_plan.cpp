@@ -1,12 +1,15 @@
 // ddp plan / eval: sampling paths with the shipped (or any) models.
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
+#include "ompl_ddp/bench/eval_json.h"
 #include "ompl_ddp/bench/path_metrics_json.h"
+#include "ompl_ddp/bench/snapshot_selection.h"
 #include "ompl_ddp/geometry/pose_json.h"
 #include "ompl_ddp/model/compute.h"
 #include "ompl_ddp/sampling/quality.h"
@@ -134,6 +137,7 @@ void addEval(CLI::App& app) {
     std::uint64_t query_seed = 1;
     bool quiet = false;
     bool same_orientation = false;
+    bool json = false;
     std::string per_query;
     SamplerFlags flags;
   };
@@ -150,6 +154,7 @@ void addEval(CLI::App& app) {
                 "Every query at the scene's default orientation (default: every second query with random start and goal orientations)");
   cmd->add_flag("--quiet", opt->quiet, "No progress bar");
   cmd->add_option("--per-query", opt->per_query, "Also write every query's result (CSV: start, goal, valid, samples valid, ...) to this file");
+  cmd->add_flag("--json", opt->json, "Print one JSON object (the options and every row with its queries) instead of the table");
   opt->flags.add(*cmd, false);
   cmd->callback([opt]() {
     const scene::Scene scene = scene::loadScene(opt->scene);
@@ -182,13 +187,62 @@ void addEval(CLI::App& app) {
         ++reference_count;
       }
     }
+    const double reference_mean = reference_count > 0 ? reference_sum / reference_count : 0.0;
+    if (opt->json) {
+      const nlohmann::json j = {{"scene", scene.name},
+                                {"queries", opt->queries},
+                                {"query_seed", opt->query_seed},
+                                {"vary_orientation", !opt->same_orientation},
+                                {"sampler", so},
+                                {"shortest_mean", reference_mean},
+                                {"shortest_count", reference_count},
+                                {"rows", rows}};
+      std::printf("%s\n", j.dump().c_str());
+      return;
+    }
     std::printf("scene %s, %d crossing queries (seed %llu%s), horizon %d, n = %d (%s), %d denoising steps, eta %g, %s, seed %llu, "
                 "re-timing %s\nshortest collision-free length (grid search + shortcutting): mean %.3f m over %d queries\n\n%s",
                 scene.name.c_str(), opt->queries, static_cast<unsigned long long>(opt->query_seed),
                 opt->same_orientation ? "" : ", every second with random orientations", so.horizon, so.samples,
                 so.prefer_short ? "the shortest valid" : "the valid of highest return", so.steps, so.eta,
                 sampling::guidanceText(so).c_str(), static_cast<unsigned long long>(so.seed), so.retime ? "on" : "off",
-                reference_count > 0 ? reference_sum / reference_count : 0.0, reference_count, sampling::formatEvalTable(rows).c_str());
+                reference_mean, reference_count, sampling::formatEvalTable(rows).c_str());
+  });
+}
+
+void addSelect(CLI::App& app) {
+  struct Options {
+    bench::SnapshotSelectionOptions selection;
+    bool quiet = false;
+    SamplerFlags flags;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("select", "Choose a model's snapshot by validation on crossing queries (models/README.md)");
+  cmd->add_option("snapshots", opt->selection.snapshots, "Model checkpoints of one training (OUT.stepNNNNNN), in training order")
+      ->required();
+  cmd->add_option("--scene", opt->selection.scene_file, "Scene file (YAML) the snapshots were trained for")->required();
+  cmd->add_option("--queries", opt->selection.queries, "Validation queries a snapshot")->check(numberIn(1, 100000))->capture_default_str();
+  cmd->add_option("--query-seed", opt->selection.query_seed, "Seed of the validation queries (reports use 1)")->capture_default_str();
+  cmd->add_option("--tolerance", opt->selection.tolerance,
+                  "Fraction of the queries below the most valid snapshot that still competes on its gaps")
+      ->check(numberIn(0, 1))
+      ->capture_default_str();
+  cmd->add_option("--out", opt->selection.out, "Copy the chosen snapshot here (default: only print the choice)");
+  cmd->add_flag("--quiet", opt->quiet, "No progress bar");
+  opt->flags.add(*cmd);
+  cmd->callback([opt]() {
+    opt->selection.sampler = opt->flags.resolve();
+    opt->selection.device = opt->flags.device;
+    opt->selection.progress = !opt->quiet;
+    const bench::SnapshotSelection s = bench::selectSnapshot(opt->selection);
+    const auto name = [](const std::string& path) { return std::filesystem::path(path).filename().string(); };
+    for (const auto& score : s.scores) {
+      std::printf("%s: %d/%d valid, goal + start gap %.4f m%s\n", name(score.snapshot).c_str(), score.valid, score.queries,
+                  score.gap_sum, score.reused ? " (kept result)" : "");
+    }
+    const auto& chosen = s.scores[s.chosen];
+    std::printf("chosen: %s%s (the smallest gaps of those with at least %.1f of %d valid)\n", name(chosen.snapshot).c_str(),
+                opt->selection.out.empty() ? "" : (" -> " + opt->selection.out).c_str(), s.floor, chosen.queries);
   });
 }
 
@@ -197,6 +251,7 @@ void addEval(CLI::App& app) {
 void addSamplingCommands(CLI::App& app) {
   addPlan(app);
   addEval(app);
+  addSelect(app);
 }
 
 }  // namespace ompl_ddp::cli

@@ -1,5 +1,5 @@
 # The bench stage: the paper's studies on the tiny models, the verdict rules, the report.
-ompl_ddp_torch_test(test_bench SOURCES test_studies.cpp test_verdicts.cpp test_report.cpp LABELS bench)
+ompl_ddp_torch_test(test_bench SOURCES test_studies.cpp test_verdicts.cpp test_report.cpp test_snapshot_selection.cpp LABELS bench)
 target_compile_definitions(test_bench PRIVATE DDP_EXE="$<TARGET_FILE:ddp>")
 add_dependencies(test_bench ddp)
 find_package(PNG REQUIRED)

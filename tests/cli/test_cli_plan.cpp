@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/tiny_model.h"
+#include "ompl_ddp/util/atomic_file.h"
 
 using namespace ompl_ddp::testing;
 
@@ -169,6 +170,41 @@ TEST(CliEval, PrintsATableRowPerStrategyAndWritesEveryQuery) {
   EXPECT_EQ(rows["cfg-dense"], 3);
   EXPECT_EQ(rows["cg"], 3);
   EXPECT_NE(r.output.find("| cg | " + std::to_string(valid["cg"]) + "/3 ("), std::string::npos) << r.output;
+
+  // --json: the same rows, with the options and every query.
+  const auto j = runCommand(ddp("eval --quiet --json --scene " + sourcePath("config/scenes/scn1.yaml") + " --models " +
+                                tinyModels().dir + " --queries 3 --strategies cfg-dense,cg --horizon 32 --samples 2 --steps 5"));
+  ASSERT_EQ(j.exit_code, 0) << j.output;
+  const nlohmann::json doc = nlohmann::json::parse(j.output);
+  EXPECT_EQ(doc.at("scene"), "scn1");
+  EXPECT_EQ(doc.at("sampler").at("horizon"), 32);
+  ASSERT_EQ(doc.at("rows").size(), 2u);
+  EXPECT_EQ(doc["rows"][1].at("strategy"), "cg");
+  EXPECT_EQ(doc["rows"][1].at("valid"), valid["cg"]);
+  EXPECT_EQ(doc["rows"][1].at("per_query").size(), 3u);
+  EXPECT_EQ(doc["rows"][0].at("valid"), valid["cfg-dense"]);
+}
+
+// ddp select: each snapshot validated, the choice printed and copied; a snapshot of another
+// scene is refused by name.
+TEST(CliSelect, ValidatesEverySnapshotAndCopiesTheChosenOne) {
+  TempDir dir("cli_select");
+  const std::string a = dir.file("m.ckpt.step000001"), b = dir.file("m.ckpt.step000002");
+  std::filesystem::copy_file(tinyModels().dir + "/dense.ckpt", a);
+  std::filesystem::copy_file(tinyModels().dir + "/dense.ckpt", b);
+  const std::string select = "select --quiet --scene " + sourcePath("config/scenes/scn1.yaml") +
+                             " --strategy cfg-dense --queries 2 --horizon 32 --samples 2 --steps 4 --harmonize 0 ";
+  auto r = runCommand(ddp(select + "--out " + dir.file("chosen.ckpt") + " " + a + " " + b));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("m.ckpt.step000001: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/2 valid, goal + start gap "), std::string::npos) << r.output;
+  // Two copies of one model plan alike: the earlier one wins.
+  EXPECT_NE(r.output.find("chosen: m.ckpt.step000001 -> " + dir.file("chosen.ckpt")), std::string::npos) << r.output;
+  EXPECT_EQ(ompl_ddp::util::readFile(dir.file("chosen.ckpt")), ompl_ddp::util::readFile(a));
+  EXPECT_TRUE(std::filesystem::exists(a + ".val2"));
+  r = runCommand(ddp("select --quiet --scene " + sourcePath("config/scenes/scn2.yaml") + " --strategy cfg-dense --queries 2 " + a));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("trained for scene 'scn1'"), std::string::npos) << r.output;
 }
 
 // scripts/train_models.sh with tiny settings: a data set, both models, every snapshot validated,
@@ -181,15 +217,16 @@ TEST(TrainModelsScript, MakesBothModelsOfASceneChosenByValidationAndResumes) {
   auto r = runCommand(command);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("validation of the snapshots (2 queries each)"), std::string::npos) << r.output;
-  for (const char* snapshot : {"dense step000002:", "dense step000010:", "sparse step000002:", "sparse step000008:"}) {
+  for (const char* snapshot : {"dense.ckpt.step000002: ", "dense.ckpt.step000010: ", "sparse.ckpt.step000002: ", "sparse.ckpt.step000008: "}) {
     EXPECT_NE(r.output.find(snapshot), std::string::npos) << snapshot << "\n" << r.output;
   }
-  EXPECT_EQ(r.output.find("dense step000012"), std::string::npos) << "five dense snapshots, the last at STEPS";
+  EXPECT_EQ(r.output.find("dense.ckpt.step000012"), std::string::npos) << "five dense snapshots, the last at STEPS";
   for (const std::string reward : {"dense", "sparse"}) {
     // The chosen snapshot, byte for byte.
-    const auto at = r.output.find("  " + reward + ": step");
+    const std::string chosen = "chosen: " + reward + ".ckpt.";
+    const auto at = r.output.find(chosen);
     ASSERT_NE(at, std::string::npos) << r.output;
-    const std::string snap = r.output.substr(at + reward.size() + 4, 10);
+    const std::string snap = r.output.substr(at + chosen.size(), 10);
     std::ifstream a(out + "/work/" + reward + ".ckpt." + snap, std::ios::binary), b(out + "/" + reward + ".ckpt", std::ios::binary);
     ASSERT_TRUE(a && b) << snap;
     EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(a), {}, std::istreambuf_iterator<char>(b), {})) << reward;
@@ -197,52 +234,73 @@ TEST(TrainModelsScript, MakesBothModelsOfASceneChosenByValidationAndResumes) {
     ASSERT_EQ(info.exit_code, 0) << info.output;
     EXPECT_NE(info.output.find("reward " + reward), std::string::npos) << info.output;
     EXPECT_NE(info.output.find("network: eqnet, dim 64, 4 blocks, kernel 5"), std::string::npos) << info.output;
+    // The script passes ddp train only what differs between the two models.
+    EXPECT_NE(info.output.find(reward == "dense" ? "recipe: the shipped recipe (the defaults of ddp train)"
+                                                 : "recipe: the shipped recipe except sparse_margin 0.04 (recipe: 0.0)"),
+              std::string::npos)
+        << info.output;
   }
   r = runCommand(command);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream log(out + "/work/dense.log");
   const std::string text((std::istreambuf_iterator<char>(log)), {});
   EXPECT_NE(text.find("steps 10 -> 10"), std::string::npos) << text;
+  // The validation results were kept: the rerun planned nothing.
+  for (const char* reward : {"dense", "sparse"}) {
+    const std::string line = std::string(reward) + ".ckpt.step000002: ";
+    const auto at = r.output.find(line);
+    ASSERT_NE(at, std::string::npos) << r.output;
+    EXPECT_NE(r.output.substr(at, r.output.find('\n', at) - at).find("(kept result)"), std::string::npos) << r.output;
+  }
 }
 
-// The choice, from validation results kept beside the snapshots (valid of 100, gap sum in m; a
-// rerun reads them instead of evaluating unless the ddp binary is newer): within 2 % of the most
-// valid, the smallest gaps.
+// The choice through the script, from validation results kept beside the snapshots (ddp select
+// reads them instead of planning while they are newer than the snapshot and the program and
+// were made with the same options): within 2 % of the most valid, the smallest gaps.
 TEST(TrainModelsScript, ChoosesTheSmallestGapsWithinTwoPercentOfTheMostValid) {
   TempDir dir("train_models_choice");
   const std::string out = dir.file("out");
   const std::string script = "STEPS=10 SPARSE_STEPS=8 PATHS=300 DDP=" + std::string(DDP_EXE) + " bash " +
                              sourcePath("scripts/train_models.sh") + " " + sourcePath("config/scenes/scn1.yaml") + " " + out;
   ASSERT_EQ(runCommand("VALIDATION=1 " + script).exit_code, 0);
-  const std::map<std::string, std::string> results = {
-      {"dense.ckpt.step000002", "100 0.0569"}, {"dense.ckpt.step000004", "100 0.0263"},
-      {"dense.ckpt.step000006", "99 0.0178"},  {"dense.ckpt.step000008", "97 0.0100"},  // 97 < 100 - 2: out
-      {"dense.ckpt.step000010", "98 0.0145"},                                            // 98: in, smallest gaps
-      {"sparse.ckpt.step000002", "100 0.05"},  {"sparse.ckpt.step000004", "99 0.04"},
-      {"sparse.ckpt.step000006", "95 0.01"},   {"sparse.ckpt.step000008", "97 0.03"}};
-  for (const auto& [snapshot, line] : results) {
+  const std::map<std::string, std::pair<int, double>> results = {
+      {"dense.ckpt.step000002", {100, 0.0569}}, {"dense.ckpt.step000004", {100, 0.0263}},
+      {"dense.ckpt.step000006", {99, 0.0178}},  {"dense.ckpt.step000008", {97, 0.0100}},  // 97 < 100 - 2: out
+      {"dense.ckpt.step000010", {98, 0.0145}},                                             // 98: in, smallest gaps
+      {"sparse.ckpt.step000002", {100, 0.05}},  {"sparse.ckpt.step000004", {99, 0.04}},
+      {"sparse.ckpt.step000006", {95, 0.01}},   {"sparse.ckpt.step000008", {97, 0.03}}};
+  // Results of 100 queries, made from the kept result of one query: the same options, the
+  // counts and gaps above.
+  for (const auto& [snapshot, figures] : results) {
+    std::ifstream in(out + "/work/" + snapshot + ".val1");
+    ASSERT_TRUE(in) << snapshot;
+    nlohmann::json kept = nlohmann::json::parse(in);
+    kept["key"]["queries"] = 100;
+    kept["row"]["queries"] = 100;
+    kept["row"]["valid"] = figures.first;
+    kept["row"]["mean_model_goal_gap"] = figures.second;
+    kept["row"]["mean_model_start_gap"] = 0.0;
     const std::string file = out + "/work/" + snapshot + ".val100";
-    std::ofstream(file) << line << "\n";
+    std::ofstream(file) << kept.dump();
     // Newer than the snapshot the resumed training rewrites at its last step, so it is read too.
     std::filesystem::last_write_time(file, std::filesystem::file_time_type::clock::now() + std::chrono::hours(1));
   }
   const auto r = runCommand("VALIDATION=100 " + script);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("dense step000008: 97/100 valid, goal + start gap 0.0100 m"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("  dense: step000010 -> "), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("  sparse: step000004 -> "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dense.ckpt.step000008: 97/100 valid, goal + start gap 0.0100 m (kept result)"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("chosen: dense.ckpt.step000010 -> "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("chosen: sparse.ckpt.step000004 -> "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("at least 98.0 of 100 valid"), std::string::npos) << r.output;
 
-  // Results older than the ddp binary (a changed sampler) are evaluated again.
+  // Results older than the program (a changed sampler) are planned again.
   const auto binary_time = std::filesystem::last_write_time(DDP_EXE);
-  for (const auto& [snapshot, line] : results) {
-    const std::string file = out + "/work/" + snapshot + ".val1";
-    std::ofstream(file) << "1 0.0001\n";
-    std::filesystem::last_write_time(file, binary_time - std::chrono::hours(1));
+  for (const auto& [snapshot, figures] : results) {
+    std::filesystem::last_write_time(out + "/work/" + snapshot + ".val1", binary_time - std::chrono::hours(1));
   }
   const auto again = runCommand("VALIDATION=1 " + script);
   ASSERT_EQ(again.exit_code, 0) << again.output;
-  EXPECT_EQ(again.output.find("goal + start gap 0.0001 m"), std::string::npos) << again.output;
+  EXPECT_EQ(again.output.find("(kept result)"), std::string::npos) << again.output;
 }
 
 TEST(TrainModelsScript, RefusesBadInputByName) {

@@ -52,7 +52,7 @@ TEST(Checkpoint, LoadsWithEverythingNeededToSample) {
   const auto& files = tinyModels();
   const auto m = model::DiffusionModel::load(files.dir + "/dense.ckpt");
   const auto& i = m->info();
-  EXPECT_EQ(i.scene_name, "scn1");
+  EXPECT_EQ(i.scene.name, "scn1");
   EXPECT_EQ(i.reward, scene::RewardType::Dense);
   EXPECT_EQ(i.train_length, 16);
   EXPECT_EQ(i.steps, 800);

@@ -27,7 +27,9 @@ namespace {
 
 std::vector<std::string> trainArgs(const std::string& out, int steps, bool resume) {
   std::vector<std::string> a = {DDP_EXE, "train", "--quiet", "--data", tinyModels().data, "--out", out,
-                                "--steps", std::to_string(steps), "--dim", "8", "--mults", "1,2",
+                                "--steps", std::to_string(steps), "--arch", "unet", "--orientation", "model", "--prediction", "eps",
+                                "--loss-weighting", "uniform", "--pause-both", "0", "--free-pause", "0", "--free-pause-start", "0",
+                                "--dim", "8", "--mults", "1,2",
                                 "--diffusion-steps", "50", "--batch", "16", "--max-inpaint", "4",
                                 "--threads", "1", "--checkpoint-every", "1", "--seed", "3"};
   if (resume) a.push_back("--resume");

@@ -84,7 +84,8 @@ TEST(Schedule, MinSnrWeightsMatchTheirFormulasForEachPrediction) {
   using namespace ompl_ddp::model;
   const NoiseSchedule s = NoiseSchedule::cosine(200);
   TrainConfig t;
-  EXPECT_DOUBLE_EQ(s.lossWeight(10, t), 1.0);  // uniform
+  t.loss_weighting = LossWeighting::Uniform;
+  EXPECT_DOUBLE_EQ(s.lossWeight(10, t), 1.0);
   t.loss_weighting = LossWeighting::MinSnr;
   t.min_snr_gamma = 5.0;
   for (int k : {0, 20, 60, 120, 199}) {

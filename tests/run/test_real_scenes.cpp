@@ -32,6 +32,7 @@ TEST_P(RealScene, GeneratesTrainsPlansBenchmarksAndRuns) {
   for (const char* reward : {"dense", "sparse"}) {
     r = runCommand(ddp("train --quiet --data " + dir.file("d.npz") + " --reward " + reward + " --out " + dir.file(std::string(reward) + ".ckpt") +
                        " --steps 20 --arch eqnet --dim 8 --blocks 1 --kernel 3 --orientation progress --prediction x0"
+                       " --loss-weighting uniform --pause-both 0 --free-pause 0 --free-pause-start 0"
                        " --batch 8 --diffusion-steps 20 --max-inpaint 2 --threads 1"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }

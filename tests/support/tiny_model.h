@@ -24,6 +24,16 @@ inline model::TrainOptions tinyTrainOptions(const std::string& data, const std::
   t.out = out;
   t.reward = reward;
   t.steps = steps;
+  // The temporal U-Net over whole poses with the noise loss and one end paused at a time: the
+  // tests' small, quick network, not the shipped recipe (a path of 17 states is too short for
+  // the recipe's waits at both ends).
+  t.network.architecture = model::Architecture::TemporalUnet;
+  t.orientation = model::OrientationMode::Model;
+  t.train.prediction = model::Prediction::Noise;
+  t.train.loss_weighting = model::LossWeighting::Uniform;
+  t.train.pause_both = 0.0;
+  t.train.max_free_pause = 0;
+  t.train.max_free_pause_start = 0;
   t.network.base_dim = 16;
   t.network.dim_mults = {1, 2};
   t.network.groups = 4;

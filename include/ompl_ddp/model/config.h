@@ -1,4 +1,7 @@
-// Sizes of the denoising network and of its training, as stored in checkpoints.
+// Sizes of the denoising network and of its training, as stored in checkpoints. The defaults
+// are the recipe of the shipped models (models/README.md, "The recipe"): `ddp train` with no
+// flags trains what models/ holds (the dense model; the sparse one differs by its steps and
+// TrainConfig::sparse_margin).
 #pragma once
 
 #include <cstdint>
@@ -56,11 +59,11 @@ LossWeighting lossWeightingFromString(const std::string& name);
 OrientationMode orientationModeFromString(const std::string& name);
 
 struct NetworkConfig {
-  Architecture architecture{Architecture::TemporalUnet};
-  int state_dim{7};             ///< channels: 7 (x, y, z, qx, qy, qz, qw) or 3 (x, y, z: OrientationMode::Progress)
-  int base_dim{32};             ///< channels at the finest resolution (eqnet: of every block)
+  Architecture architecture{Architecture::EqNet};
+  int state_dim{3};             ///< channels: 7 (x, y, z, qx, qy, qz, qw) or 3 (x, y, z: OrientationMode::Progress)
+  int base_dim{64};             ///< channels at the finest resolution (eqnet: of every block)
   std::vector<int> dim_mults{1, 2, 4};  ///< unet only: channel multipliers per level
-  int blocks{6};                ///< eqnet only: residual blocks after the input block
+  int blocks{4};                ///< eqnet only: residual blocks after the input block
   int kernel{5};                ///< temporal convolution width
   int groups{8};                ///< unet only: GroupNorm groups
   /// An extra input channel marking inpainted (known) states with 1. See TrainConfig::inpaint_prob.
@@ -72,6 +75,10 @@ struct NetworkConfig {
   }
   /// States on each side of a state that its prediction depends on (eqnet; the unet sees all).
   int receptiveRadius() const { return (blocks + 1) * (kernel - 1); }
+  /// Throws std::invalid_argument naming the field and its value when no network can be built
+  /// with these sizes, or when it would have more than 5e7 parameters (a corrupt checkpoint
+  /// header must not make the loader allocate gigabytes).
+  void validate() const;
 };
 
 struct TrainConfig {
@@ -82,8 +89,8 @@ struct TrainConfig {
   bool cosine_lr{false};
   double ema_decay{0.995};
   double cond_dropout{0.25};  ///< probability that the return embedding is zeroed (classifier-free guidance)
-  Prediction prediction{Prediction::Noise};
-  LossWeighting loss_weighting{LossWeighting::Uniform};
+  Prediction prediction{Prediction::Data};
+  LossWeighting loss_weighting{LossWeighting::MinSnr};
   double min_snr_gamma{5.0};
   /// Probability that a training path pauses at one of its ends: it stays at its start for its
   /// first s states, or at its goal for its last g states (s, g uniform in [1, max_inpaint]),
@@ -96,17 +103,17 @@ struct TrainConfig {
   double inpaint_prob{0.5};
   int max_inpaint{8};
   /// Of the paused paths, the fraction that pause at both ends (s start and g goal states, the
-  /// line re-spaced over the states between). 0 (the default) keeps one end at a time, as above;
-  /// a small fraction shows the network the sampler's situation of two pinned ends.
-  double pause_both{0.0};
+  /// line re-spaced over the states between). 0 keeps one end at a time, as above; a fraction
+  /// shows the network the sampler's situation of two pinned ends.
+  double pause_both{0.5};
   /// A goal pause is preceded by p more states at the goal (p uniform in [0, max_free_pause])
   /// that are not marked known and count in the loss: the network learns to reach the goal
   /// early and stay, so that a horizon longer than the path needs is filled by waiting at the
   /// goal instead of by a detour or a jump into the pinned states. 0 = none.
-  int max_free_pause{0};
+  int max_free_pause{24};
   /// The same at the start: a start pause is followed by q more unmarked states at the start
   /// (q uniform in [0, max_free_pause_start]): the network learns to leave late rather than jump.
-  int max_free_pause_start{0};
+  int max_free_pause_start{8};
   /// Probability that a training path is a random part of its stored line (a fraction uniform
   /// in [min_part, 1] of it, at a random place) spread over all its states: a shorter straight
   /// line at a slower pace, with its return recomputed (the data's lines are rarely short).

@@ -24,7 +24,14 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-/// Everything a checkpoint says about itself besides the weights.
+/// The scene a model was trained for: its name and geometry hash (scene::Scene::geometryHash).
+struct TrainedScene {
+  std::string name;
+  std::uint64_t geometry_hash{0};
+};
+
+/// Everything a checkpoint says about itself besides the weights (its meta.json, through the
+/// field lists of model/model_json.h).
 struct ModelInfo {
   NetworkConfig network;
   TrainConfig train;
@@ -34,8 +41,7 @@ struct ModelInfo {
   int train_length{32};      ///< T of the training paths
   /// Where sampled orientations come from; Progress models have network.state_dim 3.
   OrientationMode orientation{OrientationMode::Model};
-  std::string scene_name;
-  std::uint64_t scene_hash{0};
+  TrainedScene scene;
   std::int64_t steps{0};  ///< training steps done
   double train_seconds{0};
   double loss{0};  ///< running mean of the training loss at the last checkpoint

@@ -1,7 +1,7 @@
 // Training of the diffusion model on a straight-line data set: the MSE of the network's
-// prediction (noise, clean path or v; optionally min-SNR weighted),
-// classifier-free condition dropout, Adam, an EMA of the weights, periodic atomic checkpoints
-// and exact resumption after a kill.
+// prediction (noise, clean path or v; optionally min-SNR weighted), classifier-free condition
+// dropout, Adam, an EMA of the weights, periodic atomic checkpoints and exact resumption after
+// a kill. The defaults of TrainOptions and its configs are the shipped models' recipe.
 #pragma once
 
 #include <cstdint>
@@ -20,13 +20,13 @@ struct TrainOptions {
   bool resume{false};
   NetworkConfig network;  ///< state_dim is set from `orientation`
   TrainConfig train;
-  OrientationMode orientation{OrientationMode::Model};
-  std::int64_t checkpoint_every{1000};  ///< steps between checkpoints
+  OrientationMode orientation{OrientationMode::Progress};
+  std::int64_t checkpoint_every{2000};  ///< steps between checkpoints
   /// Also keep a copy of the model every this many steps as OUT.stepNNNNNN (0 = none), for
   /// choosing the training length by validation afterwards. Must be a multiple of checkpoint_every.
   std::int64_t snapshot_every{0};
   std::string device{"cpu"};
-  int threads{1};  ///< torch intra-op threads, 0 = libtorch's default (see README "Speed and threads")
+  int threads{1};  ///< torch intra-op threads, 0 = libtorch's default (docs/SPEED.md, "Threads")
   bool progress{true};
   std::string command;  ///< recorded in the checkpoint
 };

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ompl_ddp/scene/reward.h"
 #include "ompl_ddp/scene/scene.h"
 
 namespace ompl_ddp::scene {
@@ -20,5 +21,9 @@ nlohmann::json sceneJson(const Scene& scene);
 /// std::runtime_error for an unknown obstacle type, SceneError for an unreadable mesh or octomap
 /// file (read again from its path); the scene is not validated.
 Scene sceneFromJson(const nlohmann::json& j);
+
+/// "dense" or "sparse"; reading another name throws std::invalid_argument.
+void to_json(nlohmann::json& j, RewardType type);
+void from_json(const nlohmann::json& j, RewardType& type);
 
 }  // namespace ompl_ddp::scene

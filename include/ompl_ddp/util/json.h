@@ -2,7 +2,8 @@
 //
 //   OMPL_DDP_JSON_FIELDS(ExecutorOptions, track_states, replan, speed_mps, ...)
 //
-// in the namespace of the type, which defines to_json and from_json for it. Each field is
+// in the namespace of the type, which defines to_json and from_json for it (or
+// OMPL_DDP_JSON_REQUIRED_FIELDS, whose from_json refuses a missing key). Each field is
 // written under its own name. NaN and infinities are written as null (JSON has neither) and
 // null is read back as NaN; an unset std::optional is null. Reading leaves a field whose key
 // is missing as it was, so from_json(j, value) fills in what an older file lacks from `value`'s
@@ -13,6 +14,8 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include <Eigen/Core>
@@ -84,10 +87,17 @@ void getField(const nlohmann::json& j, const char* key, T& value) {
   }
 }
 
+template <typename T>
+void getRequiredField(const nlohmann::json& j, const char* key, T& value) {
+  if (!j.is_object() || !j.contains(key)) throw std::invalid_argument(std::string("missing key \"") + key + "\"");
+  getField(j, key, value);
+}
+
 }  // namespace ompl_ddp::util::json_detail
 
 #define OMPL_DDP_JSON_PUT_FIELD(field) ::ompl_ddp::util::json_detail::putField(json_, #field, value_.field);
 #define OMPL_DDP_JSON_GET_FIELD(field) ::ompl_ddp::util::json_detail::getField(json_, #field, value_.field);
+#define OMPL_DDP_JSON_GET_REQUIRED_FIELD(field) ::ompl_ddp::util::json_detail::getRequiredField(json_, #field, value_.field);
 
 /// to_json and from_json of Type through its fields (see the top of this file).
 #define OMPL_DDP_JSON_FIELDS(Type, ...)                                                       \
@@ -97,4 +107,15 @@ void getField(const nlohmann::json& j, const char* key, T& value) {
   }                                                                                           \
   inline void from_json(const nlohmann::json& json_, Type& value_) {                          \
     NLOHMANN_JSON_EXPAND(NLOHMANN_JSON_PASTE(OMPL_DDP_JSON_GET_FIELD, __VA_ARGS__))           \
+  }
+
+/// As OMPL_DDP_JSON_FIELDS, but reading throws std::invalid_argument("missing key \"<field>\"")
+/// for a key that is not there.
+#define OMPL_DDP_JSON_REQUIRED_FIELDS(Type, ...)                                              \
+  inline void to_json(nlohmann::json& json_, const Type& value_) {                            \
+    json_ = nlohmann::json::object();                                                         \
+    NLOHMANN_JSON_EXPAND(NLOHMANN_JSON_PASTE(OMPL_DDP_JSON_PUT_FIELD, __VA_ARGS__))           \
+  }                                                                                           \
+  inline void from_json(const nlohmann::json& json_, Type& value_) {                          \
+    NLOHMANN_JSON_EXPAND(NLOHMANN_JSON_PASTE(OMPL_DDP_JSON_GET_REQUIRED_FIELD, __VA_ARGS__))  \
   }

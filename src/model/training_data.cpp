@@ -1,0 +1,118 @@
+// The training data in tensors and the batches drawn from it: the straight lines of a data set,
+// normalised, with their rewards; each batch a draw of lines, noise levels and pauses.
+#include "training_data.h"
+
+namespace ompl_ddp::model {
+
+TrainingData prepareTrainingData(const data::Dataset& ds, const Normalizer& norm, scene::RewardType reward, double scale,
+                                 int state_dim, double sparse_margin) {
+  const std::int64_t n = ds.paths;
+  const int L = ds.states();
+  torch::Tensor x = torch::from_blob(const_cast<float*>(ds.poses.data()), {n, L, 7}, torch::kFloat32).clone();
+  torch::Tensor offset = torch::empty({7});
+  torch::Tensor s = torch::empty({7});
+  for (int k = 0; k < 7; ++k) {
+    offset[k] = norm.offset[k];
+    s[k] = norm.scale[k];
+  }
+  x = ((x - offset) / s).narrow(2, 0, state_dim).permute({0, 2, 1}).contiguous();
+  const auto& r = reward == scene::RewardType::Dense ? ds.dense_reward : ds.sparse_reward;
+  torch::Tensor rewards = torch::from_blob(const_cast<float*>(r.data()), {n, L}, torch::kFloat32).clone();
+  if (reward == scene::RewardType::Sparse && sparse_margin > 0) {
+    // d < margin  <=>  -exp(-a d) < -exp(-a margin); a collision's dense reward is -1, below both.
+    const torch::Tensor dense = torch::from_blob(const_cast<float*>(ds.dense_reward.data()), {n, L}, torch::kFloat32);
+    const double threshold = scene::denseReward(sparse_margin);
+    rewards = torch::where(dense < threshold, torch::full_like(rewards, -1.0), torch::zeros_like(rewards));
+  }
+  torch::Tensor discounts = torch::pow(torch::full({1, L}, ds.meta.gamma, torch::kFloat64), torch::arange(L).view({1, L})).to(torch::kFloat32);
+  return {x, rewards, discounts, scale, reward == scene::RewardType::Dense};
+}
+
+// Paths of the batch, some with a pause at one end or both. The line runs from state a (the
+// last start state: s - 1 with a start pause, else 0) to state e (the first goal state: L - g - p
+// with a goal pause of g known and p free states, else L - 1): source state index along the
+// stored line u(t) = (from + clamp((t - a) / (e - a), 0, 1) (to - from)) (L - 1), where [from, to]
+// is the part of the line taken (all of it: [0, 1]). States between stored ones are interpolated
+// (positions exactly, quaternions by normalised lerp of neighbours a few degrees apart), and so
+// are the rewards (dense linearly, sparse by the worse neighbour), from which the condition
+// (the scaled discounted return of the paused path) is recomputed.
+std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const TrainingData& td, const torch::Tensor& idx,
+                                                                  const torch::Tensor& start_pause,
+                                                                  const torch::Tensor& goal_pause, const torch::Tensor& s,
+                                                                  const torch::Tensor& g, const torch::Tensor& free_pause,
+                                                                  const torch::Tensor& free_pause_start,
+                                                                  const torch::Tensor& part_from,
+                                                                  const torch::Tensor& part_to) {
+  const std::int64_t B = idx.size(0);
+  const std::int64_t L = td.x0.size(2);
+  const torch::Tensor x0 = td.x0.index_select(0, idx);
+  const torch::Tensor r0 = td.rewards.index_select(0, idx);
+  const torch::Tensor t = torch::arange(L, torch::kFloat32).view({1, L}).expand({B, L});
+  const double last = static_cast<double>(L - 1);
+  const torch::Tensor q = free_pause_start.defined() ? free_pause_start : torch::zeros_like(s);
+  const torch::Tensor first = torch::where(start_pause, s - 1 + q, torch::zeros_like(s)).to(torch::kFloat32);
+  const torch::Tensor p = free_pause.defined() ? free_pause : torch::zeros_like(g);
+  const torch::Tensor end = torch::where(goal_pause, L - g - p, torch::full_like(g, L - 1)).to(torch::kFloat32);
+  const torch::Tensor from = part_from.defined() ? part_from.to(torch::kFloat32) : torch::zeros({B, 1});
+  const torch::Tensor to = part_to.defined() ? part_to.to(torch::kFloat32) : torch::ones({B, 1});
+  const torch::Tensor u = ((from + ((t - first) / (end - first)).clamp(0.0, 1.0) * (to - from)) * last).clamp(0.0, last);
+  const torch::Tensor i0 = u.floor().to(torch::kLong).clamp(0, L - 1);
+  const torch::Tensor i1 = (i0 + 1).clamp_max(L - 1);
+  const torch::Tensor f = u - i0.to(torch::kFloat32);
+  const std::int64_t D = x0.size(1);
+  const auto e = [&](const torch::Tensor& i) { return i.unsqueeze(1).expand({B, D, L}); };
+  torch::Tensor x = x0.gather(2, e(i0)) * (1 - f).unsqueeze(1) + x0.gather(2, e(i1)) * f.unsqueeze(1);
+  if (D == 7) {
+    const torch::Tensor q = x.narrow(1, 3, 4);
+    x = torch::cat({x.narrow(1, 0, 3), q / q.norm(2, 1, true).clamp_min(1e-8)}, 1);
+  }
+  const torch::Tensor ra = r0.gather(1, i0);
+  const torch::Tensor rb = r0.gather(1, i1);
+  const torch::Tensor r = td.dense ? ra * (1 - f) + rb * f : torch::where(f > 0, torch::minimum(ra, rb), ra);
+  const torch::Tensor cond = (r * td.discounts).sum(1, true) / td.return_scale;
+  const torch::Tensor pos = torch::arange(L).view({1, 1, L});
+  const torch::Tensor known = (start_pause.unsqueeze(2) & (pos < s.unsqueeze(2))) | (goal_pause.unsqueeze(2) & (pos >= L - g.unsqueeze(2)));
+  return {x, cond, known};
+}
+
+TrainingBatch drawBatch(const TrainingData& td, const TrainConfig& c, at::Generator& gen) {
+  const int B = c.batch;
+  const std::int64_t n = td.x0.size(0);
+  const std::int64_t L = td.x0.size(2);
+  TrainingBatch batch;
+  // The order of the draws is the random stream of every shipped model: keep it.
+  const torch::Tensor idx = torch::randint(n, {B}, gen, torch::kLong);
+  batch.level = torch::randint(c.diffusion_steps, {B}, gen, torch::kLong);
+  batch.noise = torch::randn({B, td.x0.size(1), L}, gen, torch::kFloat32);
+  batch.keep_condition = (torch::rand({B, 1}, gen) >= c.cond_dropout).to(torch::kFloat32);
+  // A fraction of the batch is trained with a known end: the path pauses at its start for s
+  // states or at its goal for g states (the line re-spaced over the other states), as the
+  // sampler pins repeated start and goal states; the paused states are marked known. Of
+  // those, the fraction pause_both pauses at both ends.
+  const torch::Tensor use = torch::rand({B, 1}, gen) < c.inpaint_prob;
+  const torch::Tensor at_start = torch::rand({B, 1}, gen) < 0.5;
+  const torch::Tensor s = torch::randint(1, c.max_inpaint + 1, {B, 1}, gen, torch::kLong);
+  const torch::Tensor g = torch::randint(1, c.max_inpaint + 1, {B, 1}, gen, torch::kLong);
+  // The draws below happen only when their option is on, so that a run without it keeps the
+  // random stream it always had.
+  const torch::Tensor both = c.pause_both > 0 ? torch::rand({B, 1}, gen) < c.pause_both : torch::zeros({B, 1}, torch::kBool);
+  const torch::Tensor free_pause = c.max_free_pause > 0 ? torch::randint(0, c.max_free_pause + 1, {B, 1}, gen, torch::kLong)
+                                                        : torch::zeros({B, 1}, torch::kLong);
+  const torch::Tensor free_pause_start = c.max_free_pause_start > 0
+                                             ? torch::randint(0, c.max_free_pause_start + 1, {B, 1}, gen, torch::kLong)
+                                             : torch::zeros({B, 1}, torch::kLong);
+  // A fraction of the paths are a random part of their line (at least min_part of it), a
+  // shorter line at a slower pace.
+  torch::Tensor part_from, part_to;
+  if (c.part_prob > 0) {
+    const torch::Tensor cut = torch::rand({B, 1}, gen) < c.part_prob;
+    const torch::Tensor span = torch::where(cut, c.min_part + (1.0 - c.min_part) * torch::rand({B, 1}, gen), torch::ones({B, 1}));
+    part_from = torch::rand({B, 1}, gen) * (1.0 - span);
+    part_to = part_from + span;
+  }
+  std::tie(batch.x0, batch.condition, batch.known) = pausedBatch(td, idx, use & (at_start | both), use & (~at_start | both), s, g,
+                                                                 free_pause, free_pause_start, part_from, part_to);
+  return batch;
+}
+
+}  // namespace ompl_ddp::model
