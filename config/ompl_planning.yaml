@@ -3,32 +3,35 @@
 # strings to planner->params().setParams(). ompl_ddp::planner::readPlannerConfig() reads one
 # entry of this file; MoveIt itself only knows OMPL's built-in types, so there DdpPlanner must
 # first be registered under its type name (PlanningContextManager::registerPlannerAllocator).
-# Paths are relative to the working directory.
+# Paths are relative to the working directory. The entry DDP is every DdpPlanner parameter at its
+# default with its one-line description, as `ddp info --parameters --yaml` prints it (the test
+# Parameters.ExampleFileEntryIsTheGeneratedOne keeps them equal); the others set a few.
 planner_configs:
   DDP:
     type: ompl_ddp::planner::DdpPlanner
-    model_dir: models/scn1              # dense.ckpt and sparse.ckpt, trained for the scene
-    scene_file: config/scenes/scn1.yaml
-    strategy: cfg-dense                 # cfg-dense, cfg-sparse, cg, cfg-dense+cg, cfg-sparse+cg
-    horizon: 128                        # T: paths of T + 1 states
-    samples: 5                          # n paths a batch (best-of-n)
-    steps: 12                           # denoising steps, strided over the model's K
-    harmonize: 3                        # extra noise-and-denoise passes of each step (RePaint)
-    steer: 200                          # resample the n samples by their predicted collisions (0: off)
-    eta: 1.0                            # strided-step noise: 1 DDPM-like, 0 DDIM
-    guidance_scale: 3.0                 # classifier-free guidance weight w, upper half of the chain
-    late_guidance_scale: 1.2            # w below guidance_switch (the paper's)
-    guidance_switch: 0.5                # fraction of the chain; 0 = guidance_scale throughout
-    return_condition: default           # scaled return c; default = dense -0.01, sparse 0
-    start_repeats: 5
-    goal_repeats: 5
-    cost_weight_ee: default             # cg 0.001, cfg-*+cg 0.00003
-    cost_weight_collision: 0.03
-    collision_margin: 0.03
-    retime: 0                           # 1: free states spread evenly along the sampled path
-    prefer_short: 1                     # best-of-n: the shortest valid path (0: highest dense return)
-    seed: 1
-    max_batches: 0                      # 0 = until solved or out of time
+    max_batches: 0                      # batches one solve() may draw; 0 = until solved or out of time
+    model_dir: models/scn1              # directory of dense.ckpt and sparse.ckpt, loaded for the scene (now, or when scene_file is set)
+    scene_file: config/scenes/scn1.yaml # the scene file (YAML) whose world the sampler's cost guidance and checks use
+    strategy: cfg-dense                 # which model and which guidance (docs/SAMPLING.md, "The five strategies")
+    horizon: 128                        # T: a path has T + 1 states
+    samples: 5                          # n paths sampled in one batch; the best of them is kept
+    steps: 12                           # denoising steps, strided evenly over the model's K (K or more: the full DDPM); each costs 1 + harmonize network passes
+    eta: 1                              # noise of the strided update: 1 the DDPM posterior's, 0 none (DDIM)
+    guidance_scale: 3                   # classifier-free guidance weight w in the upper part of the chain (k >= guidance_switch (K - 1)), where the route forms
+    late_guidance_scale: 1.2            # w below guidance_switch, where the states settle against the pinned ones (the paper's weight)
+    guidance_switch: 0.5                # fraction of the chain where w changes; 0 = guidance_scale throughout
+    return_condition: default           # scaled return c the model is conditioned on (docs/SCENES.md, "Rewards and returns"); default = the model's own
+    start_repeats: 5                    # first states pinned to the start
+    goal_repeats: 5                     # last states pinned to the goal
+    cost_weight_ee: default             # w_ee of the end-effector cost guidance; default = the strategy's
+    cost_weight_collision: 0.03         # w_c of the collision cost guidance (strategy cg)
+    collision_margin: 0.03              # clearance (m) below which the collision cost acts
+    retime: 0                           # spread the free states evenly in arc length along the sampled path (its geometry unchanged); off = the model's own timing
+    prefer_short: 1                     # best of n: the shortest valid path; off = the valid one of highest dense return (Diffuser's choice)
+    start_noise: 1                      # fraction of the chain run: 1 from pure noise, s < 1 from the straight segment noised to step s (K - 1) (SDEdit)
+    harmonize: 3                        # extra noise-and-denoise passes of each step (RePaint's resampling)
+    steer: 200                          # particle resampling after each step but the last two, by exp(-steer x the colliding fraction of each predicted path); 0 = off
+    seed: 0                             # random seed (DdpPlanner: drawn from ompl::RNG; its batch b uses seed + b)
   DDPSparse:
     type: ompl_ddp::planner::DdpPlanner
     model_dir: models/scn1

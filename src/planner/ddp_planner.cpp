@@ -13,6 +13,7 @@
 
 #include "ompl_ddp/planner/sampler_parameters.h"
 #include "ompl_ddp/planner/state_space.h"
+#include "ompl_ddp/util/format.h"
 #include "parameters.h"
 #include "problem.h"
 
@@ -73,9 +74,15 @@ void DdpPlanner::declareParameters() {
     detail::declareTextParam(params_, p.name, [this, &p](const std::string& v) { setOptionText(p, v); },
                              [this, &p] { return parameterText(options_, p); }, rangeSuggestion(p));
   }
-  detail::declareTextParam(params_, "max_batches",
-                           [this](const std::string& v) { setMaxBatches(static_cast<unsigned int>(detail::parseInteger(kWho, "max_batches", v, 0, 1000000))); },
-                           [this] { return std::to_string(getMaxBatches()); }, "0:1:1000000");
+  const PlannerParameter& batches = plannerParameter("max_batches");
+  detail::declareTextParam(
+      params_, batches.name,
+      [this, &batches](const std::string& v) {
+        setMaxBatches(static_cast<unsigned int>(detail::parseInteger(kWho, batches.name, v, static_cast<long long>(batches.low),
+                                                                     static_cast<long long>(batches.high))));
+      },
+      [this] { return std::to_string(getMaxBatches()); },
+      util::format("%g:1:%g", batches.low, batches.high));
   detail::declareTextParam(params_, "model_dir", [this](const std::string& v) { setModelDirectory(v); },
                            [this] { return getModelDirectory(); });
   detail::declareTextParam(params_, "scene_file", [this](const std::string& v) { setSceneFile(v); }, [this] { return getSceneFile(); });
@@ -102,6 +109,8 @@ void DdpPlanner::setSamples(int samples) { setOption("samples", samples); }
 void DdpPlanner::setSteps(int steps) { setOption("steps", steps); }
 void DdpPlanner::setEta(double eta) { setOption("eta", eta); }
 void DdpPlanner::setGuidanceScale(double w) { setOption("guidance_scale", w); }
+void DdpPlanner::setLateGuidanceScale(double w) { setOption("late_guidance_scale", w); }
+void DdpPlanner::setGuidanceSwitch(double fraction) { setOption("guidance_switch", fraction); }
 void DdpPlanner::setReturnCondition(double c) { setOption("return_condition", c); }
 double DdpPlanner::getReturnCondition() const { return options_.return_condition.value_or(std::numeric_limits<double>::quiet_NaN()); }
 void DdpPlanner::setReturnConditionText(const std::string& text) { setOptionText(samplerParameter("return_condition"), text); }
@@ -112,6 +121,10 @@ void DdpPlanner::setCostWeightEndEffector(double w) { setOption("cost_weight_ee"
 void DdpPlanner::setCostWeightCollision(double w) { setOption("cost_weight_collision", w); }
 void DdpPlanner::setCollisionMargin(double metres) { setOption("collision_margin", metres); }
 void DdpPlanner::setRetime(bool retime) { setOption("retime", retime ? 1 : 0); }
+void DdpPlanner::setPreferShort(bool prefer_short) { setOption("prefer_short", prefer_short ? 1 : 0); }
+void DdpPlanner::setStartNoise(double fraction) { setOption("start_noise", fraction); }
+void DdpPlanner::setHarmonize(int passes) { setOption("harmonize", passes); }
+void DdpPlanner::setSteer(double steer) { setOption("steer", steer); }
 
 void DdpPlanner::setSeed(std::uint64_t seed) {
   options_.seed = seed;

@@ -1,5 +1,6 @@
 #include "ompl_ddp/planner/sampler_parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <ompl/util/String.h>
 
+#include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/parse.h"
 #include "parameters.h"
 
@@ -151,6 +153,109 @@ void setParameter(Options& options, const SamplerParameter& p, double value, con
                         [&](bool Options::*f) { options.*f = value != 0.0; },
                         [&](auto) { throw std::logic_error(std::string("setParameter: ") + p.name + " is not a number"); }},
              p.field);
+}
+
+namespace {
+
+const std::vector<PlannerParameter> kPlannerParameters{
+    {"max_batches", "unsigned", 0, 1000000, "0", "batches one solve() may draw; 0 = until solved or out of time"},
+    {"model_dir", "path", 0, 0, "", "directory of dense.ckpt and sparse.ckpt, loaded for the scene (now, or when scene_file is set)"},
+    {"scene_file", "path", 0, 0, "", "the scene file (YAML) whose world the sampler's cost guidance and checks use"},
+};
+
+// %g without the exponent's sign and zeros: 1e6, 3e-5.
+std::string number(double v) {
+  std::string text = util::format("%g", v);
+  const auto e = text.find('e');
+  if (e == std::string::npos) return text;
+  std::string exponent = text.substr(e + 1);
+  const bool negative = exponent[0] == '-';
+  exponent = exponent.substr(exponent.find_first_not_of("+-0"));
+  return text.substr(0, e + 1) + (negative ? "-" : "") + exponent;
+}
+
+std::string rangeText(const SamplerParameter& p) {
+  return std::visit(Overloaded{[](sampling::Strategy Options::*) {
+                                 std::string names;
+                                 for (auto s : sampling::allStrategies()) names += (names.empty() ? "" : ", ") + std::string(sampling::toString(s));
+                                 return names;
+                               },
+                               [&](int Options::*) { return "integer, " + number(p.low) + "–" + number(p.high); },
+                               [&](double Options::*) { return "real, " + number(p.low) + "–" + number(p.high); },
+                               [&](std::optional<double> Options::*) {
+                                 return "real, " + number(p.low) + "–" + number(p.high) + ", or `default`";
+                               },
+                               [](bool Options::*) { return std::string("0 or 1"); },
+                               [](std::uint64_t Options::*) { return std::string("unsigned 64-bit"); }},
+                    p.field);
+}
+
+// The default in words; an unset option says what it resolves to.
+std::string defaultText(const SamplerParameter& p) {
+  const Options defaults;
+  if (std::string(p.name) == "return_condition" && !defaults.return_condition) {
+    return "dense " + number(sampling::defaultReturnCondition(scene::RewardType::Dense)) + ", sparse " +
+           number(sampling::defaultReturnCondition(scene::RewardType::Sparse));
+  }
+  if (std::string(p.name) == "cost_weight_ee" && !defaults.cost_weight_ee) {
+    std::string text;
+    for (auto s : sampling::allStrategies()) {
+      Options o = defaults;
+      o.strategy = s;
+      const double w = sampling::endEffectorWeight(o);
+      if (w > 0) text += (text.empty() ? "" : ", ") + std::string(sampling::toString(s)) + " " + number(w);
+    }
+    return text;
+  }
+  if (std::holds_alternative<bool Options::*>(p.field)) return parameterText(defaults, p) == "1" ? "on" : "off";
+  if (std::holds_alternative<double Options::*>(p.field)) return number(defaults.*std::get<double Options::*>(p.field));
+  return parameterText(defaults, p);
+}
+
+std::string flagText(const SamplerParameter& p) {
+  const std::string flag = sampling::flagName(p);
+  if (std::holds_alternative<bool Options::*>(p.field)) return "`" + flag + "` / `--no-" + flag.substr(2) + "`";
+  return "`" + flag + "`";
+}
+
+}  // namespace
+
+const std::vector<PlannerParameter>& plannerParameters() { return kPlannerParameters; }
+
+const PlannerParameter& plannerParameter(const std::string& name) {
+  for (const auto& p : kPlannerParameters) {
+    if (name == p.name) return p;
+  }
+  throw std::invalid_argument("no DdpPlanner parameter \"" + name + "\"");
+}
+
+std::string parametersMarkdown() {
+  std::string out = "| flag | parameter | range | default | meaning |\n| --- | --- | --- | --- | --- |\n";
+  for (const auto& p : samplerParameters()) {
+    out += "| " + flagText(p) + " | `" + p.name + "` | " + rangeText(p) + " | " + defaultText(p) + " | " + p.description + " |\n";
+  }
+  for (const auto& p : kPlannerParameters) {
+    const std::string range = std::string(p.type) == "path" ? "path" : "integer, " + number(p.low) + "–" + number(p.high);
+    out += std::string("| (DdpPlanner only) | `") + p.name + "` | " + range + " | " + (*p.default_text ? p.default_text : "—") +
+           " | " + p.description + " |\n";
+  }
+  return out;
+}
+
+std::string parameterFileEntry(const std::string& name, const std::string& model_dir, const std::string& scene_file) {
+  const Options defaults;
+  std::string out = "  " + name + ":\n    type: ompl_ddp::planner::DdpPlanner\n";
+  const auto line = [&](const std::string& key, const std::string& value, const std::string& comment) {
+    std::string text = "    " + key + ": " + value;
+    text.resize(std::max<std::size_t>(text.size() + 1, 40), ' ');
+    out += text + "# " + comment + "\n";
+  };
+  for (const auto& p : kPlannerParameters) {
+    const std::string key = p.name;
+    line(key, key == "model_dir" ? model_dir : key == "scene_file" ? scene_file : std::string(p.default_text), p.description);
+  }
+  for (const auto& p : samplerParameters()) line(p.name, parameterText(defaults, p), p.description);
+  return out;
 }
 
 }  // namespace ompl_ddp::planner

@@ -14,6 +14,7 @@
 #include "ompl_ddp/geometry/path.h"
 #include "ompl_ddp/planner/planner_factory.h"
 #include "ompl_ddp/planner/scene_validity.h"
+#include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/planner/state_space.h"
 
 namespace ompl_ddp::run {
@@ -86,12 +87,7 @@ bool isDiffusionRunPlanner(const std::string& name) {
   return std::find(strategies.begin(), strategies.end(), name) != strategies.end();
 }
 
-sampling::SamplerOptions loopSamplerOptions() {
-  sampling::SamplerOptions o;
-  o.prefer_short = false;
-  o.steer = 0.0;
-  return o;
-}
+sampling::SamplerOptions loopSamplerOptions() { return sampling::samplerPreset("loop").options; }
 
 void validate(const RunPlannerOptions& o) {
   sampling::validate(o.sampler);

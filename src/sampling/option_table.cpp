@@ -8,28 +8,60 @@ namespace {
 
 using Options = SamplerOptions;
 
-// Each field once: name, field, low, step, high.
+// Each field once: name, field, low, step, high, description.
 const std::vector<SamplerParameter> kParameters{
-    {"strategy", &Options::strategy},
-    {"horizon", &Options::horizon, 2, 1, 4096},
-    {"samples", &Options::samples, 1, 1, 1024},
-    {"steps", &Options::steps, 1, 1, 100000},
-    {"eta", &Options::eta, 0.0, 0.1, 1.0},
-    {"guidance_scale", &Options::guidance_scale, 0.0, 0.1, 100.0},
-    {"late_guidance_scale", &Options::late_guidance_scale, 0.0, 0.1, 100.0},
-    {"guidance_switch", &Options::guidance_switch, 0.0, 0.01, 1.0},
-    {"return_condition", &Options::return_condition, -1.5, 0.001, 0.5},
-    {"start_repeats", &Options::start_repeats, 1, 1, 4095},
-    {"goal_repeats", &Options::goal_repeats, 1, 1, 4095},
-    {"cost_weight_ee", &Options::cost_weight_ee, 0.0, 0.00001, 1e6},
-    {"cost_weight_collision", &Options::cost_weight_collision, 0.0, 0.0001, 1e6},
-    {"collision_margin", &Options::collision_margin, 0.0, 0.001, 1.0},
-    {"retime", &Options::retime},
-    {"prefer_short", &Options::prefer_short},
-    {"start_noise", &Options::start_noise, 0.001, 0.001, 1.0},
-    {"harmonize", &Options::harmonize, 0, 1, 20},
-    {"steer", &Options::steer, 0.0, 1.0, 1e6},
-    {"seed", &Options::seed},
+    {"strategy", &Options::strategy, 0, 0, 0, "which model and which guidance (docs/SAMPLING.md, \"The five strategies\")"},
+    {"horizon", &Options::horizon, 2, 1, 4096, "T: a path has T + 1 states"},
+    {"samples", &Options::samples, 1, 1, 1024, "n paths sampled in one batch; the best of them is kept"},
+    {"steps", &Options::steps, 1, 1, 100000,
+     "denoising steps, strided evenly over the model's K (K or more: the full DDPM); each costs 1 + harmonize network passes"},
+    {"eta", &Options::eta, 0.0, 0.1, 1.0, "noise of the strided update: 1 the DDPM posterior's, 0 none (DDIM)"},
+    {"guidance_scale", &Options::guidance_scale, 0.0, 0.1, 100.0,
+     "classifier-free guidance weight w in the upper part of the chain (k >= guidance_switch (K - 1)), where the route forms"},
+    {"late_guidance_scale", &Options::late_guidance_scale, 0.0, 0.1, 100.0,
+     "w below guidance_switch, where the states settle against the pinned ones (the paper's weight)"},
+    {"guidance_switch", &Options::guidance_switch, 0.0, 0.01, 1.0,
+     "fraction of the chain where w changes; 0 = guidance_scale throughout"},
+    {"return_condition", &Options::return_condition, -1.5, 0.001, 0.5,
+     "scaled return c the model is conditioned on (docs/SCENES.md, \"Rewards and returns\"); default = the model's own"},
+    {"start_repeats", &Options::start_repeats, 1, 1, 4095, "first states pinned to the start"},
+    {"goal_repeats", &Options::goal_repeats, 1, 1, 4095, "last states pinned to the goal"},
+    {"cost_weight_ee", &Options::cost_weight_ee, 0.0, 0.00001, 1e6,
+     "w_ee of the end-effector cost guidance; default = the strategy's"},
+    {"cost_weight_collision", &Options::cost_weight_collision, 0.0, 0.0001, 1e6, "w_c of the collision cost guidance (strategy cg)"},
+    {"collision_margin", &Options::collision_margin, 0.0, 0.001, 1.0, "clearance (m) below which the collision cost acts"},
+    {"retime", &Options::retime, 0, 0, 0,
+     "spread the free states evenly in arc length along the sampled path (its geometry unchanged); off = the model's own timing"},
+    {"prefer_short", &Options::prefer_short, 0, 0, 0,
+     "best of n: the shortest valid path; off = the valid one of highest dense return (Diffuser's choice)"},
+    {"start_noise", &Options::start_noise, 0.001, 0.001, 1.0,
+     "fraction of the chain run: 1 from pure noise, s < 1 from the straight segment noised to step s (K - 1) (SDEdit)"},
+    {"harmonize", &Options::harmonize, 0, 1, 20, "extra noise-and-denoise passes of each step (RePaint's resampling)"},
+    {"steer", &Options::steer, 0.0, 1.0, 1e6,
+     "particle resampling after each step but the last two, by exp(-steer x the colliding fraction of each predicted path); 0 = off"},
+    {"seed", &Options::seed, 0, 0, 0, "random seed (DdpPlanner: drawn from ompl::RNG; its batch b uses seed + b)"},
+};
+
+SamplerOptions paperOptions() {
+  SamplerOptions o;
+  o.guidance_scale = 1.2;
+  o.guidance_switch = 0.0;  // one weight throughout
+  o.retime = false;
+  o.steer = 0.0;
+  return o;
+}
+
+SamplerOptions loopOptions() {
+  SamplerOptions o;
+  o.prefer_short = false;
+  o.steer = 0.0;
+  return o;
+}
+
+const std::vector<SamplerPreset> kPresets{
+    {"default", "the sampler's defaults: ddp plan, ddp eval, ddp bench, DdpPlanner", SamplerOptions{}},
+    {"paper", "the paper's open-loop studies (ddp report): w = 1.2 throughout, every sample denoised on its own", paperOptions()},
+    {"loop", "the closed loop (ddp run, ddp experiment): best of n by dense return, no particle resampling", loopOptions()},
 };
 
 }  // namespace
@@ -41,6 +73,25 @@ const SamplerParameter& samplerParameter(const std::string& name) {
     if (name == p.name) return p;
   }
   throw std::invalid_argument("no sampler option \"" + name + "\"");
+}
+
+std::string flagName(const SamplerParameter& parameter) {
+  std::string flag = std::string("--") + parameter.name;
+  for (char& c : flag) {
+    if (c == '_') c = '-';
+  }
+  return flag;
+}
+
+const std::vector<SamplerPreset>& samplerPresets() { return kPresets; }
+
+const SamplerPreset& samplerPreset(const std::string& name) {
+  std::string known;
+  for (const auto& p : kPresets) {
+    if (name == p.name) return p;
+    known += (known.empty() ? "" : ", ") + std::string(p.name);
+  }
+  throw std::invalid_argument("unknown sampler preset \"" + name + "\" (known: " + known + ")");
 }
 
 }  // namespace ompl_ddp::sampling

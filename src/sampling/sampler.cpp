@@ -76,6 +76,8 @@ scene::RewardType modelFor(Strategy s) {
   return (s == Strategy::CfgSparse || s == Strategy::CfgSparseCg) ? scene::RewardType::Sparse : scene::RewardType::Dense;
 }
 
+double defaultReturnCondition(scene::RewardType reward) { return reward == scene::RewardType::Dense ? -0.01 : 0.0; }
+
 double endEffectorWeight(const SamplerOptions& o) {
   switch (o.strategy) {
     case Strategy::Cg:
@@ -293,7 +295,7 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
   const CostWeights weights{endEffectorWeight(o), collision_cost ? o.cost_weight_collision : 0.0,
                             o.collision_margin};
   const bool guided = weights.end_effector > 0 || weights.collision > 0;
-  const double c = o.return_condition.value_or(info.reward == scene::RewardType::Dense ? -0.01 : 0.0);
+  const double c = o.return_condition.value_or(defaultReturnCondition(info.reward));
   const int n = o.samples;
   const int L = o.horizon + 1;
   const auto [start, goal] = onOneHemisphere(start_in, goal_in);

@@ -8,6 +8,7 @@
 #include "ompl_ddp/model/model.h"
 #include "ompl_ddp/model/model_json.h"
 #include "ompl_ddp/model/trainer.h"
+#include "ompl_ddp/planner/sampler_parameters.h"
 #include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/progress.h"
 
@@ -179,6 +180,8 @@ void addInfo(CLI::App& app) {
     std::string path;
     bool system = false;
     bool no_measure = false;
+    bool parameters = false;
+    bool yaml = false;
     int threads = 0;
   };
   auto opt = std::make_shared<Options>();
@@ -186,11 +189,23 @@ void addInfo(CLI::App& app) {
   cmd->add_option("checkpoint", opt->path, "Model checkpoint");
   cmd->add_flag("--system", opt->system, "Print libtorch's BLAS, threads and oneDNN, and time a matrix product");
   cmd->add_flag("--no-measure", opt->no_measure, "With --system: skip the matrix-product timing");
+  cmd->add_flag("--parameters", opt->parameters,
+                "Print the table of the sampler's and DdpPlanner's parameters (Markdown, as in docs/SAMPLING.md)");
+  cmd->add_flag("--yaml", opt->yaml, "With --parameters: print them as a planner parameter file (config/ompl_planning.yaml)");
   cmd->add_option("--threads", opt->threads, "With --system: torch threads for the timing (0 = library default)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->callback([opt]() {
-    if (opt->path.empty() && !opt->system) throw UsageError("info: give a checkpoint, --system, or both");
+    if (opt->yaml && !opt->parameters) throw UsageError("info: --yaml goes with --parameters");
+    if (opt->parameters) {
+      if (opt->yaml) {
+        std::printf("planner_configs:\n%s", planner::parameterFileEntry("DDP", "models/scn1", "config/scenes/scn1.yaml").c_str());
+      } else {
+        std::printf("%s", planner::parametersMarkdown().c_str());
+      }
+      return;
+    }
+    if (opt->path.empty() && !opt->system) throw UsageError("info: give a checkpoint, --system, --parameters, or both");
     if (!opt->path.empty()) printModelInfo(opt->path);
     if (opt->system) printSystemInfo(opt->threads, !opt->no_measure);
   });

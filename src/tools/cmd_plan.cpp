@@ -1,4 +1,5 @@
 // ddp plan / eval: sampling paths with the shipped (or any) models.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <cstdio>
@@ -18,62 +19,100 @@
 
 namespace ompl_ddp::cli {
 
-void SamplerFlags::add(CLI::App& cmd, bool with_strategy) {
-  if (with_strategy) {
-    cmd.add_option("--strategy", strategy, "cfg-dense, cfg-sparse, cg, cfg-dense+cg or cfg-sparse+cg")->capture_default_str();
+namespace {
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+}  // namespace
+
+void SamplerFlags::add(CLI::App& cmd, bool with_strategy, const std::vector<std::string>& only) {
+  using Options = sampling::SamplerOptions;
+  std::string presets;
+  for (const auto& p : sampling::samplerPresets()) presets += std::string(presets.empty() ? "" : "; ") + p.name + ": " + p.description;
+  preset_option_ = cmd.add_option("--preset", preset_, "Start from these sampler options instead of the command's (" + presets + ")");
+  for (const sampling::SamplerParameter& p : sampling::samplerParameters()) {
+    if (!only.empty() && std::find(only.begin(), only.end(), p.name) == only.end()) continue;
+    if (!with_strategy && std::holds_alternative<sampling::Strategy Options::*>(p.field)) continue;
+    auto flag = std::make_unique<Flag>();
+    flag->parameter = &p;
+    const std::string name = sampling::flagName(p);
+    const std::string help = p.description;
+    std::visit(Overloaded{[&](sampling::Strategy Options::*f) {
+                            flag->value = std::string(sampling::toString(options.*f));
+                            flag->option = cmd.add_option(name, std::get<std::string>(flag->value), help)->capture_default_str();
+                          },
+                          [&](int Options::*f) {
+                            flag->value = options.*f;
+                            flag->option = cmd.add_option(name, std::get<int>(flag->value), help)->capture_default_str();
+                          },
+                          [&](double Options::*f) {
+                            flag->value = options.*f;
+                            flag->option = cmd.add_option(name, std::get<double>(flag->value), help)->capture_default_str();
+                          },
+                          [&](std::optional<double> Options::*) {
+                            flag->value = std::nan("");
+                            flag->option = cmd.add_option(name, std::get<double>(flag->value), help);
+                          },
+                          [&](bool Options::*f) {
+                            // Two flags, so that the help shows each one's meaning and the default.
+                            flag->value = true;
+                            flag->option = cmd.add_flag(name)->description(help + ((options.*f) ? " (the default)" : ""));
+                            flag->negation = cmd.add_flag("--no-" + name.substr(2))
+                                                 ->description("the opposite of " + name + ((options.*f) ? "" : " (the default)"));
+                            flag->option->excludes(flag->negation);
+                          },
+                          [&](std::uint64_t Options::*f) {
+                            flag->value = options.*f;
+                            flag->option = cmd.add_option(name, std::get<std::uint64_t>(flag->value), help)->capture_default_str();
+                          }},
+               p.field);
+    flags_.push_back(std::move(flag));
   }
-  cmd.add_option("--horizon", options.horizon, "T: the path has T+1 states")->capture_default_str();
-  cmd.add_option("--samples", options.samples, "n paths sampled in one batch; the best is kept")->capture_default_str();
-  cmd.add_option("--steps", options.steps, "Denoising steps (the model's K runs the full DDPM)")->capture_default_str();
-  cmd.add_option("--eta", options.eta, "Strided-step noise: 1 DDPM-like, 0 deterministic DDIM")->capture_default_str();
-  cmd.add_option("--guidance-scale", options.guidance_scale, "Classifier-free guidance weight w (upper part of the chain)")
-      ->capture_default_str();
-  cmd.add_option("--late-guidance-scale", options.late_guidance_scale, "w below --guidance-switch")->capture_default_str();
-  cmd.add_option("--guidance-switch", options.guidance_switch,
-                 "Fraction of the chain below which --late-guidance-scale applies (0: --guidance-scale throughout)")
-      ->capture_default_str();
-  cmd.add_option("--return-condition", return_condition, "Scaled return c (default: dense -0.01, sparse 0)");
-  cmd.add_option("--start-repeats", options.start_repeats, "States pinned to the start")->capture_default_str();
-  cmd.add_option("--goal-repeats", options.goal_repeats, "States pinned to the goal")->capture_default_str();
-  cmd.add_option("--cost-weight-ee", cost_weight_ee, "w_ee of the end-effector cost (default: cg 1e-3, cfg-*+cg 3e-5)");
-  cmd.add_option("--cost-weight-collision", options.cost_weight_collision, "w_c of the collision cost (strategy cg)")->capture_default_str();
-  cmd.add_option("--collision-margin", options.collision_margin, "Clearance (m) below which the collision cost acts")->capture_default_str();
-  cmd.add_flag("--retime,!--no-retime", options.retime,
-               "Spread the free states evenly along the sampled path (default: the model's own timing)");
-  cmd.add_flag("--prefer-short,!--no-prefer-short", options.prefer_short,
-               options.prefer_short ? "Best-of-n: the shortest valid path (default), or the valid one of highest dense return (--no-prefer-short)"
-                                    : "Best-of-n: the valid path of highest dense return (default), or the shortest valid one (--prefer-short)");
-  cmd.add_option("--harmonize", options.harmonize, "Extra noise-and-denoise passes of each step (RePaint)")
-      ->capture_default_str();
-  cmd.add_option("--steer", options.steer,
-                 "Resample the n samples after each step by exp(-STEER x the fraction of colliding states of their "
-                 "predicted paths) (Feynman-Kac steering; 0: off)")
-      ->capture_default_str();
-  cmd.add_option("--start-noise", options.start_noise,
-                 "Fraction of the chain to run: 1 from pure noise, < 1 from the noised straight segment")
-      ->capture_default_str();
-  cmd.add_option("--seed", options.seed, "Random seed")->capture_default_str();
   cmd.add_option("--device", device, "torch device")->capture_default_str();
-  cmd.add_option("--threads", threads, "torch threads (1 was fastest here, README \"Speed and threads\"; 0 = libtorch's default)")
+  cmd.add_option("--threads", threads, "torch threads (1 was fastest here, docs/SPEED.md; 0 = libtorch's default)")
       ->check(nonNegativeNumber())
       ->capture_default_str();
 }
 
 sampling::SamplerOptions SamplerFlags::resolve() {
-  try {
-    options.strategy = sampling::strategyFromString(strategy);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--strategy: ") + e.what());
+  using Options = sampling::SamplerOptions;
+  Options o = options;
+  if (preset_option_ != nullptr && preset_option_->count() > 0) {
+    try {
+      o = sampling::samplerPreset(preset_).options;
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--preset: ") + e.what());
+    }
   }
-  if (!std::isnan(return_condition)) options.return_condition = return_condition;
-  if (!std::isnan(cost_weight_ee)) options.cost_weight_ee = cost_weight_ee;
+  for (const auto& flag : flags_) {
+    if (flag->negation != nullptr && flag->negation->count() > 0) flag->value = false;
+    if (flag->option->count() == 0 && (flag->negation == nullptr || flag->negation->count() == 0)) continue;
+    std::visit(Overloaded{[&](sampling::Strategy Options::*f) {
+                            try {
+                              o.*f = sampling::strategyFromString(std::get<std::string>(flag->value));
+                            } catch (const std::invalid_argument& e) {
+                              throw UsageError(sampling::flagName(*flag->parameter) + ": " + e.what());
+                            }
+                          },
+                          [&](int Options::*f) { o.*f = std::get<int>(flag->value); },
+                          [&](double Options::*f) { o.*f = std::get<double>(flag->value); },
+                          [&](std::optional<double> Options::*f) { o.*f = std::get<double>(flag->value); },
+                          [&](bool Options::*f) { o.*f = std::get<bool>(flag->value); },
+                          [&](std::uint64_t Options::*f) { o.*f = std::get<std::uint64_t>(flag->value); }},
+               flag->parameter->field);
+  }
   try {
-    sampling::validate(options);
+    sampling::validate(o);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
   if (threads > 0) model::setComputeThreads(threads);
-  return options;
+  return o;
 }
 
 namespace {

@@ -48,7 +48,7 @@ void addStudyCommands(CLI::App& app) {
     std::string plot_script{OMPL_DDP_PLOT_STUDIES_SCRIPT};
     bool no_figures{false};
     bool quiet{false};
-    int threads{1};
+    SamplerFlags flags;
     std::string horizons{"32,64,128,256"};
     std::string returns{"-0.1,-0.01,-0.001"};
     std::string repeat_counts{"1,2,5,10"};
@@ -63,11 +63,11 @@ void addStudyCommands(CLI::App& app) {
   cmd->add_option("--queries", r.run.queries, "Named queries of each scene (default: all of them)")->delimiter(',');
   cmd->add_option("--paths", r.run.paths_per_cell, "Individual paths sampled per cell and query")->capture_default_str();
   cmd->add_option("--batch", r.run.batch, "Paths per sampler call")->capture_default_str();
-  cmd->add_option("--steps", r.run.sampler.steps, "Denoising steps, strided over the model's K")->capture_default_str();
-  cmd->add_option("--eta", r.run.sampler.eta, "Strided-step noise: 1 DDPM-like, 0 deterministic DDIM")->capture_default_str();
-  cmd->add_option("--guidance-scale", r.run.sampler.guidance_scale, "Classifier-free guidance weight w")->capture_default_str();
-  cmd->add_option("--start-repeats", r.run.sampler.start_repeats, "States pinned to the start")->capture_default_str();
-  cmd->add_option("--seed", r.run.sampler.seed, "Base random seed")->capture_default_str();
+  // The sampler options every cell shares, from the preset "paper" (each cell sets the strategy,
+  // horizon, return condition, goal repeats and samples).
+  opt->flags.options = r.run.sampler;
+  opt->flags.add(*cmd, false, {"steps", "eta", "guidance_scale", "late_guidance_scale", "guidance_switch", "start_repeats",
+                               "cost_weight_ee", "cost_weight_collision", "collision_margin", "harmonize", "steer", "seed"});
   cmd->add_option("--horizons", opt->horizons, "Study 1 and 2: horizons, comma-separated")->capture_default_str();
   cmd->add_option("--returns", opt->returns, "Study 1: dense return conditions, comma-separated")->capture_default_str();
   cmd->add_option("--goal-repeats", r.horizon_return.goal_repeats, "Study 1 and 2: goal states pinned")->capture_default_str();
@@ -87,10 +87,6 @@ void addStudyCommands(CLI::App& app) {
   cmd->add_flag("--no-figures", opt->no_figures, "Write tables and data only");
   cmd->add_option("--three", r.three_dir, "Folder of three.js for the 3-D pages (empty: no pages)")->capture_default_str();
   cmd->add_flag("--reuse-data", r.reuse_data, "Do not sample: rebuild document and figures from OUT/data of an earlier run");
-  cmd->add_option("--device", r.device, "torch device")->capture_default_str();
-  cmd->add_option("--threads", opt->threads, "torch threads (1 was fastest here; 0 = libtorch's default)")
-      ->check(nonNegativeNumber())
-      ->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "No progress bars");
   cmd->callback([opt, cmd]() {
     auto& r = opt->report;
@@ -102,12 +98,8 @@ void addStudyCommands(CLI::App& app) {
     r.sparse_horizon.goal_repeats = r.horizon_return.goal_repeats;
     r.plot_command = opt->no_figures ? std::string() : util::quoteIfNeeded(opt->python) + " " + util::quoteIfNeeded(opt->plot_script);
     r.command = commandLine(*cmd);
-    // Checks the sampler options and applies --threads, as every sampling command does.
-    SamplerFlags flags;
-    flags.options = r.run.sampler;
-    flags.strategy = "cfg-dense";
-    flags.threads = opt->threads;
-    r.run.sampler = flags.resolve();
+    r.run.sampler = opt->flags.resolve();
+    r.device = opt->flags.device;
     try {
       const bench::ReportSummary s = bench::writeReport(r);
       std::printf("wrote %s (%zu scene(s): ", s.document.c_str(), s.scenes.size());

@@ -116,6 +116,46 @@ TEST(CliPlan, ImpossibleOptionsAndMissingOrForeignModelsAreRefused) {
   EXPECT_NE(r.output.find("trained for scene 'scn1'"), std::string::npos) << r.output;
 }
 
+// The docs' parameter table and the example parameter file's entry are what the option table
+// makes: `ddp info --parameters` (and `--yaml`) print them, and these tests fail when a hand
+// edit, or a new parameter, leaves the two apart.
+namespace {
+
+std::string between(const std::string& text, const std::string& from, const std::string& to) {
+  const auto a = text.find(from);
+  if (a == std::string::npos) return "(no \"" + from + "\")";
+  const auto start = text.find('\n', a) + 1;
+  const auto end = text.find(to, start);
+  if (end == std::string::npos) return "(no \"" + to + "\")";
+  return text.substr(start, end - start);
+}
+
+}  // namespace
+
+TEST(Parameters, DocsTableIsTheGeneratedOne) {
+  const auto r = runCommand(ddp("info --parameters"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string docs = ompl_ddp::util::readFile(sourcePath("docs/SAMPLING.md"));
+  EXPECT_EQ(between(docs, "<!-- parameters:begin", "<!-- parameters:end -->"), r.output)
+      << "docs/SAMPLING.md: replace the table between the markers with the output of build/ddp info --parameters";
+  for (const char* name : {"`steer`", "`late_guidance_scale`", "`max_batches`", "`--no-prefer-short`"}) {
+    EXPECT_NE(r.output.find(name), std::string::npos) << name;
+  }
+}
+
+TEST(Parameters, ExampleFileEntryIsTheGeneratedOne) {
+  const auto r = runCommand(ddp("info --parameters --yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string file = ompl_ddp::util::readFile(sourcePath("config/ompl_planning.yaml"));
+  const auto at = file.find("  DDP:\n");
+  ASSERT_NE(at, std::string::npos);
+  const auto end = file.find("\n  DDPSparse:", at);
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_EQ("planner_configs:\n" + file.substr(at, end + 1 - at), r.output)
+      << "config/ompl_planning.yaml: replace the entry DDP with the output of build/ddp info --parameters --yaml";
+  EXPECT_EQ(runCommand(ddp("info --yaml")).exit_code, 1);
+}
+
 TEST(CliInfo, PrintsTheCheckpointAndRefusesOtherFiles) {
   auto r = runCommand(ddp("info " + tinyModels().dir + "/dense.ckpt"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -138,7 +178,7 @@ TEST(CliInfo, SystemNamesTheBlasLibtorchLoadsAndItsThreads) {
   EXPECT_NE(r.output.find("GFLOP/s on 1 thread"), std::string::npos) << r.output;
   r = runCommand(ddp("info"));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("give a checkpoint, --system, or both"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("give a checkpoint, --system, --parameters, or both"), std::string::npos) << r.output;
 }
 
 TEST(CliEval, PrintsATableRowPerStrategyAndWritesEveryQuery) {

@@ -2,6 +2,7 @@
 // validity of every reported path, repeated solves, planner data.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <type_traits>
 #include <variant>
 
+#include <nlohmann/json.hpp>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
@@ -406,6 +408,42 @@ TEST(DdpPlanner, PlansPositionOnlyProblemsAndSampleableGoalRegions) {
   EXPECT_TRUE(goals->isSatisfied(path.getState(path.getStateCount() - 1)));
 }
 
+// Every parameter has a typed setter and getter, which take what its declared name takes and
+// refuse what it refuses.
+TEST(DdpPlanner, EveryParameterHasATypedSetterThatChecksItsRange) {
+  auto ss = makeSetup();
+  planner::DdpPlanner ddp(ss->getSpaceInformation());
+  ddp.setLateGuidanceScale(2.5);
+  EXPECT_DOUBLE_EQ(ddp.getLateGuidanceScale(), 2.5);
+  ddp.setGuidanceSwitch(0.25);
+  EXPECT_DOUBLE_EQ(ddp.getGuidanceSwitch(), 0.25);
+  ddp.setPreferShort(false);
+  EXPECT_FALSE(ddp.getPreferShort());
+  ddp.setStartNoise(0.5);
+  EXPECT_DOUBLE_EQ(ddp.getStartNoise(), 0.5);
+  ddp.setHarmonize(0);
+  EXPECT_EQ(ddp.getHarmonize(), 0);
+  ddp.setSteer(10.0);
+  EXPECT_DOUBLE_EQ(ddp.getSteer(), 10.0);
+  EXPECT_EQ(ddp.params().getParam("steer")->getValue(), "10");
+  EXPECT_THROW(ddp.setLateGuidanceScale(-1), std::invalid_argument);
+  EXPECT_THROW(ddp.setGuidanceSwitch(1.5), std::invalid_argument);
+  EXPECT_THROW(ddp.setStartNoise(0), std::invalid_argument);
+  EXPECT_THROW(ddp.setHarmonize(21), std::invalid_argument);
+  EXPECT_THROW(ddp.setSteer(std::nan("")), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(ddp.getSteer(), 10.0);  // a refused value leaves the parameter as it was
+  // One setter per declared parameter of the option table: the declared names are the table's.
+  std::vector<std::string> declared;
+  ddp.params().getParamNames(declared);
+  for (const auto& p : sampling::samplerParameters()) {
+    EXPECT_NE(std::find(declared.begin(), declared.end(), p.name), declared.end()) << p.name;
+  }
+  for (const auto& p : planner::plannerParameters()) {
+    EXPECT_NE(std::find(declared.begin(), declared.end(), p.name), declared.end()) << p.name;
+  }
+  EXPECT_EQ(declared.size(), sampling::samplerParameters().size() + planner::plannerParameters().size());
+}
+
 TEST(DdpPlanner, TheExampleParameterFileConfiguresEveryPlannerItNames) {
   const std::string file = ompl_ddp::testing::sourcePath("config/ompl_planning.yaml");
   // Its paths are relative to the repository root, where a user runs from.
@@ -422,17 +460,9 @@ TEST(DdpPlanner, TheExampleParameterFileConfiguresEveryPlannerItNames) {
   ddp_config.parameters["model_dir"] = ompl_ddp::testing::tinyModels().dir;
   planner::DdpPlanner ddp(si);
   EXPECT_TRUE(ddp.params().setParams(ddp_config.parameters));
-  EXPECT_EQ(ddp.getStrategy(), "cfg-dense");  // as config/ompl_planning.yaml says
-  EXPECT_EQ(ddp.getHorizon(), 128);
-  EXPECT_EQ(ddp.getSeed(), 1u);
-  EXPECT_DOUBLE_EQ(ddp.getGuidanceScale(), 3.0);
-  EXPECT_DOUBLE_EQ(ddp.getSamplerOptions().late_guidance_scale, 1.2);
-  EXPECT_DOUBLE_EQ(ddp.getSamplerOptions().guidance_switch, 0.5);
-  EXPECT_TRUE(ddp.getSamplerOptions().prefer_short);
-  EXPECT_EQ(ddp.getSamplerOptions().harmonize, 3);
-  EXPECT_DOUBLE_EQ(ddp.getSamplerOptions().steer, 200.0);
-  EXPECT_FALSE(ddp.getRetime());
-  EXPECT_FALSE(ddp.getSamplerOptions().return_condition.has_value());
+  // The entry DDP is every parameter at its default (the sampler's, and seed 0).
+  EXPECT_EQ(nlohmann::json(ddp.getSamplerOptions()).dump(), nlohmann::json(sampling::SamplerOptions{}).dump());
+  EXPECT_EQ(ddp.getMaxBatches(), 0u);
   EXPECT_NE(ddp.getSampler(), nullptr);
   // Every declared key of every entry is known to its planner.
   planner::SeededRRTstar rrt(si, nullptr);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ompl_ddp/model/model_description.h"
+#include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/sampling/sampler.h"
 
 namespace ompl_ddp::bench {
@@ -51,18 +52,8 @@ struct CellResult {
   double seconds{0};  ///< wall time of the sampling (not part of any deterministic output)
 };
 
-/// The sampler of the paper's open-loop studies: its guidance weight w = 1.2 throughout, the model's
-/// own timing (no re-timing) and every sample denoised on its own (no particle resampling, which
-/// would make the samples of a batch depend on each other), so the studies measure the model as
-/// the paper did.
-inline sampling::SamplerOptions paperSampler() {
-  sampling::SamplerOptions o;
-  o.guidance_scale = 1.2;
-  o.guidance_switch = 0.0;  // one weight throughout
-  o.retime = false;
-  o.steer = 0.0;
-  return o;
-}
+/// The sampler of the paper's open-loop studies: the preset "paper" (sampling/option_table.h).
+inline sampling::SamplerOptions paperSampler() { return sampling::samplerPreset("paper").options; }
 
 /// What every cell shares.
 struct StudyRunOptions {

@@ -74,46 +74,56 @@ public:
   void setSamplerOptions(const sampling::SamplerOptions& options);
   const sampling::SamplerOptions& getSamplerOptions() const { return options_; }
 
-  // The parameters. Each is also declared by name for params().setParams(), with its range
-  // from the table of the sampler's options (planner/sampler_parameters.h); the setters throw
-  // std::invalid_argument naming the parameter and the value, which setParams() reports and
-  // turns into `false`. Constraints between parameters (repeats against the horizon, samples x
-  // horizon) are checked when solving.
+  // The parameters, one typed setter each. Each is also declared by name for
+  // params().setParams(), with its range; the sampler's options are described, with their
+  // ranges, in their table (sampling/option_table.h), DdpPlanner's own in plannerParameters()
+  // (planner/sampler_parameters.h). The setters throw std::invalid_argument naming the
+  // parameter and the value, which setParams() reports and turns into `false`. Constraints
+  // between parameters (repeats against the horizon, samples x horizon) are checked when solving.
 
-  /// cfg-dense, cfg-sparse, cg, cfg-dense+cg or cfg-sparse+cg.
-  void setStrategy(const std::string& name);
+  void setStrategy(const std::string& name);  ///< cfg-dense, cfg-sparse, cg, cfg-dense+cg or cfg-sparse+cg
   std::string getStrategy() const;
-  void setHorizon(int horizon);  ///< T: paths have T + 1 states, in [2, 4096]
+  void setHorizon(int horizon);
   int getHorizon() const { return options_.horizon; }
-  void setSamples(int samples);  ///< n paths a batch, in [1, 1024]
+  void setSamples(int samples);
   int getSamples() const { return options_.samples; }
-  void setSteps(int steps);  ///< denoising steps strided over the model's K, in [1, 100000]
+  void setSteps(int steps);
   int getSteps() const { return options_.steps; }
-  void setEta(double eta);  ///< strided-step noise in [0, 1]: 1 DDPM-like, 0 DDIM
+  void setEta(double eta);
   double getEta() const { return options_.eta; }
-  void setGuidanceScale(double w);  ///< w in [0, 100]
+  void setGuidanceScale(double w);
   double getGuidanceScale() const { return options_.guidance_scale; }
-  /// Scaled return c in [-1.5, 0.5] the model is conditioned on; NaN = the model's default
-  /// (dense -0.01, sparse 0).
+  void setLateGuidanceScale(double w);
+  double getLateGuidanceScale() const { return options_.late_guidance_scale; }
+  void setGuidanceSwitch(double fraction);
+  double getGuidanceSwitch() const { return options_.guidance_switch; }
+  /// NaN = the model's default (sampling::defaultReturnCondition).
   void setReturnCondition(double c);
   double getReturnCondition() const;
   /// The declared parameter: a number, or "default" (also "" and "nan") for the model's default.
   void setReturnConditionText(const std::string& text);
   std::string getReturnConditionText() const;
-  void setStartRepeats(int repeats);  ///< states pinned to the start, in [1, 4095]
+  void setStartRepeats(int repeats);
   int getStartRepeats() const { return options_.start_repeats; }
-  void setGoalRepeats(int repeats);  ///< states pinned to the goal, in [1, 4095]
+  void setGoalRepeats(int repeats);
   int getGoalRepeats() const { return options_.goal_repeats; }
-  void setCostWeightEndEffector(double w);  ///< w_ee in [0, 1e6]
+  void setCostWeightEndEffector(double w);
   /// The weight in use: the strategy's default while none was set (sampling::endEffectorWeight).
   double getCostWeightEndEffector() const { return sampling::endEffectorWeight(options_); }
-  void setCostWeightCollision(double w);  ///< w_c in [0, 1e6]
+  void setCostWeightCollision(double w);
   double getCostWeightCollision() const { return options_.cost_weight_collision; }
-  void setCollisionMargin(double metres);  ///< in [0, 1]
+  void setCollisionMargin(double metres);
   double getCollisionMargin() const { return options_.collision_margin; }
-  /// SamplerOptions::retime (parameter "retime", 0 or 1).
   void setRetime(bool retime);
   bool getRetime() const { return options_.retime; }
+  void setPreferShort(bool prefer_short);
+  bool getPreferShort() const { return options_.prefer_short; }
+  void setStartNoise(double fraction);
+  double getStartNoise() const { return options_.start_noise; }
+  void setHarmonize(int passes);
+  int getHarmonize() const { return options_.harmonize; }
+  void setSteer(double steer);
+  double getSteer() const { return options_.steer; }
   /// Seed of the first batch; batch b after it uses seed + b. Setting it restarts the sequence.
   void setSeed(std::uint64_t seed);
   std::uint64_t getSeed() const { return options_.seed; }

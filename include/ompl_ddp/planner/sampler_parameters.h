@@ -1,6 +1,8 @@
 // The sampler's options as OMPL parameters and JSON, through the one table of them
 // (sampling/option_table.h): DdpPlanner declares its parameters, checks its setters and reads
 // and writes their text here; the studies and the experiment write SamplerOptions as JSON.
+// Also here: the table of DdpPlanner's own parameters, and both tables as the docs' Markdown
+// and the parameter file's entry.
 #pragma once
 
 #include <cstdint>
@@ -38,6 +40,27 @@ void setParameterText(sampling::SamplerOptions& options, const SamplerParameter&
 /// Sets an integer field (also the flag, 0 or 1) or a real field (also the return condition:
 /// NaN unsets it) from a number, checked against the range; throws like setParameterText.
 void setParameter(sampling::SamplerOptions& options, const SamplerParameter& parameter, double value, const std::string& who);
+
+/// One of DdpPlanner's own parameters (those that are not sampler options).
+struct PlannerParameter {
+  const char* name{""};
+  const char* type{""};  ///< "unsigned" (in [low, high]) or "path"
+  double low{0};
+  double high{0};
+  const char* default_text{""};
+  const char* description{""};  ///< one line
+};
+/// max_batches, model_dir, scene_file.
+const std::vector<PlannerParameter>& plannerParameters();
+const PlannerParameter& plannerParameter(const std::string& name);
+
+/// Both tables as Markdown (flag, parameter, range, default, meaning): `ddp info --parameters`,
+/// the table of docs/SAMPLING.md.
+std::string parametersMarkdown();
+/// A DdpPlanner entry of the planner parameter file (config/ompl_planning.yaml, in MoveIt's
+/// layout): every parameter at its default with its description as a comment, the model
+/// directory and scene file given. `ddp info --parameters --yaml`.
+std::string parameterFileEntry(const std::string& name, const std::string& model_dir, const std::string& scene_file);
 
 }  // namespace ompl_ddp::planner
 

@@ -29,12 +29,9 @@ std::vector<std::string> parseRunPlannerList(const std::string& list);
 /// True for the five DDP strategies (canonical name).
 bool isDiffusionRunPlanner(const std::string& name);
 
-/// The sampler's defaults with best of n by dense return (prefer_short = false), the paper's
-/// selection, and without particle resampling (steer = 0): the defaults of RunPlannerOptions,
-/// `ddp run` and `ddp experiment`. Resampling makes copies of the samples that avoid the
-/// obstacle, and so leaves the selection by return fewer paths of large clearance to choose
-/// from: over 18 runs per strategy in scn2 the arm touched the cuboid in up to 3 of them with
-/// it, in none without (docs/SIM.md).
+/// The sampler preset "loop" (sampling/option_table.h): the defaults of RunPlannerOptions, `ddp
+/// run` and `ddp experiment`. Why it differs from the sampler's defaults: docs/SAMPLING.md,
+/// "Presets".
 sampling::SamplerOptions loopSamplerOptions();
 
 struct RunPlannerOptions {
