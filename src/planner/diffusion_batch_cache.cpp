@@ -3,6 +3,7 @@
 #include <chrono>
 #include <limits>
 
+#include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -167,6 +168,53 @@ BatchStatus DiffusionBatchCache::sampleNew(const std::function<bool()>& stop) {
   return sampleLocked(stop);
 }
 
+namespace {
+
+// Each sampled path as an OMPL path joining the problem's start and goal, checked against the
+// problem: its valid prefix, whether it solves, its goal distance, its cost, its free states.
+void addPaths(const ob::SpaceInformationPtr& si, const std::vector<geometry::Path>& paths, const ob::State* start,
+              const ob::State* goal, const ob::OptimizationObjectivePtr& opt, const ob::Goal& g, DiffusionBatch& batch) {
+  for (const geometry::Path& path : paths) {
+    auto p = std::make_shared<og::PathGeometric>(toOmplPath(si, path, start, goal));
+    const std::size_t prefix = validPrefixLength(*si, *p);
+    double distance = std::numeric_limits<double>::infinity();
+    const bool at_goal = prefix > 0 && g.isSatisfied(p->getState(prefix - 1), &distance);
+    batch.valid_prefix.push_back(prefix);
+    batch.solves.push_back(prefix == p->getStateCount() && at_goal);
+    batch.goal_distance.push_back(distance);
+    batch.cost.push_back(p->cost(opt).value());
+    for (std::size_t i = 0; i < p->getStateCount(); ++i) {
+      const ob::State* s = p->getState(i);
+      if (i < prefix || (si->satisfiesBounds(s) && si->isValid(s))) batch.free_states.push_back(s);
+    }
+    batch.paths.push_back(std::move(p));
+  }
+}
+
+// The cheapest solving path, and the valid prefix that ends nearest the goal (ties: the longer).
+void pickBest(const ob::OptimizationObjective& opt, DiffusionBatch& batch) {
+  for (std::size_t i = 0; i < batch.paths.size(); ++i) {
+    const int b = static_cast<int>(i);
+    if (batch.solves[i] &&
+        (batch.best_solution < 0 ||
+         opt.isCostBetterThan(ob::Cost(batch.cost[i]), ob::Cost(batch.cost[static_cast<std::size_t>(batch.best_solution)])))) {
+      batch.best_solution = b;
+    }
+    if (batch.valid_prefix[i] == 0) continue;
+    if (batch.best_prefix < 0) {
+      batch.best_prefix = b;
+      continue;
+    }
+    const auto bp = static_cast<std::size_t>(batch.best_prefix);
+    if (batch.goal_distance[i] < batch.goal_distance[bp] ||
+        (batch.goal_distance[i] == batch.goal_distance[bp] && batch.valid_prefix[i] > batch.valid_prefix[bp])) {
+      batch.best_prefix = b;
+    }
+  }
+}
+
+}  // namespace
+
 BatchStatus DiffusionBatchCache::sampleLocked(const std::function<bool()>& stop) {
   const auto t0 = std::chrono::steady_clock::now();
   ob::ProblemDefinitionPtr pdef;
@@ -186,23 +234,20 @@ BatchStatus DiffusionBatchCache::sampleLocked(const std::function<bool()>& stop)
   if (!pdef) return fail(BatchStatus::NoProblem);
 
   const ob::StateSpace& space = *si_->getStateSpace();
-  ob::State* start = si_->allocState();
-  ob::State* goal = si_->allocState();
-  const BatchStatus ends = detail::problemEnds(*si_, *pdef, start, goal);
+  ob::ScopedState<> start(si_), goal(si_);
+  const BatchStatus ends = detail::problemEnds(*si_, *pdef, start.get(), goal.get());
   if (ends != BatchStatus::Ready) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       last_steps_ = 0;
       last_denoise_seconds_ = 0;
     }
-    si_->freeState(start);
-    si_->freeState(goal);
     return fail(ends);
   }
   const Eigen::Quaterniond orientation = sampler_->world().scene().default_orientation;
   auto batch = std::make_shared<DiffusionBatch>();
-  batch->start = statePose(space, start, orientation);
-  batch->goal = statePose(space, goal, orientation);
+  batch->start = statePose(space, start.get(), orientation);
+  batch->goal = statePose(space, goal.get(), orientation);
   batch->seed = options.seed;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -217,49 +262,11 @@ BatchStatus DiffusionBatchCache::sampleLocked(const std::function<bool()>& stop)
     last_steps_ = r.steps_done;
     last_denoise_seconds_ = batch->denoise_seconds;
   }
-  if (r.stopped) {
-    si_->freeState(start);
-    si_->freeState(goal);
-    return fail(BatchStatus::Stopped);
-  }
+  if (r.stopped) return fail(BatchStatus::Stopped);
 
   const ob::OptimizationObjectivePtr opt = detail::objectiveOf(si_, *pdef);
-  const ob::Goal& g = *pdef->getGoal();
-  for (const geometry::Path& path : r.paths) {
-    auto p = std::make_shared<og::PathGeometric>(toOmplPath(si_, path, start, goal));
-    const std::size_t prefix = validPrefixLength(*si_, *p);
-    double distance = std::numeric_limits<double>::infinity();
-    const bool at_goal = prefix > 0 && g.isSatisfied(p->getState(prefix - 1), &distance);
-    batch->valid_prefix.push_back(prefix);
-    batch->solves.push_back(prefix == p->getStateCount() && at_goal);
-    batch->goal_distance.push_back(distance);
-    batch->cost.push_back(p->cost(opt).value());
-    for (std::size_t i = 0; i < p->getStateCount(); ++i) {
-      const ob::State* s = p->getState(i);
-      if (i < prefix || (si_->satisfiesBounds(s) && si_->isValid(s))) batch->free_states.push_back(s);
-    }
-    batch->paths.push_back(std::move(p));
-  }
-  for (std::size_t i = 0; i < batch->paths.size(); ++i) {
-    const int b = static_cast<int>(i);
-    if (batch->solves[i] &&
-        (batch->best_solution < 0 ||
-         opt->isCostBetterThan(ob::Cost(batch->cost[i]), ob::Cost(batch->cost[static_cast<std::size_t>(batch->best_solution)])))) {
-      batch->best_solution = b;
-    }
-    if (batch->valid_prefix[i] == 0) continue;
-    if (batch->best_prefix < 0) {
-      batch->best_prefix = b;
-      continue;
-    }
-    const auto bp = static_cast<std::size_t>(batch->best_prefix);
-    if (batch->goal_distance[i] < batch->goal_distance[bp] ||
-        (batch->goal_distance[i] == batch->goal_distance[bp] && batch->valid_prefix[i] > batch->valid_prefix[bp])) {
-      batch->best_prefix = b;
-    }
-  }
-  si_->freeState(start);
-  si_->freeState(goal);
+  addPaths(si_, r.paths, start.get(), goal.get(), opt, *pdef->getGoal(), *batch);
+  pickBest(*opt, *batch);
   batch->total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::lock_guard<std::mutex> lock(mutex_);
   batch_ = std::move(batch);

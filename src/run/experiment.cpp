@@ -82,6 +82,88 @@ std::string describe(const model::DiffusionModel& m) {
                       static_cast<long long>(d.train_steps), scene::formatHash(d.file_hash).c_str());
 }
 
+// What a scene's runs need: its sampler (null without models) and the planners that can run
+// in it.
+struct Prepared {
+  std::shared_ptr<const sampling::DiffusionSampler> sampler;
+  std::vector<std::string> planners;
+};
+
+// Loads the scene's models and draws its pairs; a planner that cannot run there is left out
+// with a note in the scene.
+Prepared prepareScene(const ExperimentOptions& options, const scene::Scene& scene, bool any_ddp, ExperimentScene& es) {
+  Prepared p;
+  if (any_ddp) {
+    const std::string dir = (fs::path(options.models_root) / scene.name).string();
+    try {
+      sampling::ModelSet models = sampling::ModelSet::loadDirectory(dir, scene, options.device);
+      if (models.dense) es.models.push_back(describe(*models.dense));
+      if (models.sparse) es.models.push_back(describe(*models.sparse));
+      p.sampler = std::make_shared<const sampling::DiffusionSampler>(std::make_shared<const scene::CollisionWorld>(scene),
+                                                                     std::move(models));
+    } catch (const std::exception& e) {
+      es.notes.push_back(std::string("no diffusion models: ") + e.what());
+    }
+  }
+  for (const auto& planner : options.planners) {
+    if (isDiffusionRunPlanner(planner)) {
+      if (!p.sampler) {
+        es.notes.push_back(planner + ": not run (no models)");
+        continue;
+      }
+      try {
+        p.sampler->models().forStrategy(sampling::strategyFromString(planner));
+      } catch (const std::exception& e) {
+        es.notes.push_back(planner + ": not run (" + e.what() + ")");
+        continue;
+      }
+    }
+    p.planners.push_back(planner);
+  }
+  sim::Simulator sim(scene, options.model);
+  es.pairs = experimentPairs(scene, sim, options);
+  return p;
+}
+
+// One run of the pair; a run that throws is kept as a run that stopped with its error.
+ClosedLoopRun runPair(sim::Simulator& sim, const std::string& scene_name, const scene::Query& q, const std::string& planner,
+                      const std::shared_ptr<const sampling::DiffusionSampler>& sampler, std::uint64_t seed,
+                      const ExperimentOptions& options) {
+  const sim::ExecutorOptions& eo = options.executor;
+  ClosedLoopRun run;
+  try {
+    // Positions of the pair, orientation the experiments' fixed one at both ends.
+    run = runClosedLoop(sim, planner, sampler, geometry::Pose(q.start.position, eo.orientation),
+                        geometry::Pose(q.goal.position, eo.orientation), seed, options.planner, eo);
+  } catch (const std::exception& e) {
+    run = ClosedLoopRun{};
+    run.scene = scene_name;
+    run.planner = planner;
+    run.start = q.start;
+    run.goal = q.goal;
+    run.seed = seed;
+    run.error = e.what();
+    run.result.stop_reason = sim::StopReason::Error;
+  }
+  run.query = q.name;
+  return run;
+}
+
+bool filmed(const ExperimentOptions& options, const std::string& planner) {
+  return std::any_of(options.frame_planners.begin(), options.frame_planners.end(),
+                     [&](const std::string& f) { return canonicalRunPlanner(f) == planner; });
+}
+
+sim::FrameSheet filmRun(sim::Simulator& sim, const ClosedLoopRun& run, const std::string& planner, const std::string& query,
+                        std::uint64_t seed, const sim::FrameOptions& frames) {
+  sim::FrameSheet sheet = sim::renderRunFrames(sim, run.result, frames);
+  sheet.scene = run.scene;
+  sheet.planner = planner;
+  sheet.query = query;
+  sheet.seed = seed;
+  return sheet;
+}
+
 }  // namespace
 
 ExperimentResult runExperiment(const ExperimentOptions& options) {
@@ -92,49 +174,14 @@ ExperimentResult runExperiment(const ExperimentOptions& options) {
   std::vector<scene::Scene> scenes;
   for (const auto& name : options.scenes) scenes.push_back(scene::loadScene((fs::path(options.scene_dir) / (name + ".yaml")).string()));
   const bool any_ddp = std::any_of(options.planners.begin(), options.planners.end(), isDiffusionRunPlanner);
-
-  struct Prepared {
-    std::shared_ptr<const sampling::DiffusionSampler> sampler;
-    std::vector<std::string> planners;  // those that can run in this scene
-  };
   std::vector<Prepared> prepared;
   std::int64_t total = 0;
   for (const scene::Scene& scene : scenes) {
     ExperimentScene es;
     es.scene = scene;
-    Prepared p;
-    if (any_ddp) {
-      const std::string dir = (fs::path(options.models_root) / scene.name).string();
-      try {
-        sampling::ModelSet models = sampling::ModelSet::loadDirectory(dir, scene, options.device);
-        if (models.dense) es.models.push_back(describe(*models.dense));
-        if (models.sparse) es.models.push_back(describe(*models.sparse));
-        p.sampler = std::make_shared<const sampling::DiffusionSampler>(std::make_shared<const scene::CollisionWorld>(scene),
-                                                                       std::move(models));
-      } catch (const std::exception& e) {
-        es.notes.push_back(std::string("no diffusion models: ") + e.what());
-      }
-    }
-    for (const auto& planner : options.planners) {
-      if (isDiffusionRunPlanner(planner)) {
-        if (!p.sampler) {
-          es.notes.push_back(planner + ": not run (no models)");
-          continue;
-        }
-        try {
-          p.sampler->models().forStrategy(sampling::strategyFromString(planner));
-        } catch (const std::exception& e) {
-          es.notes.push_back(planner + ": not run (" + e.what() + ")");
-          continue;
-        }
-      }
-      p.planners.push_back(planner);
-    }
-    sim::Simulator sim(scene, options.model);
-    es.pairs = experimentPairs(scene, sim, options);
-    total += static_cast<std::int64_t>(es.pairs.size() * p.planners.size()) * options.seeds;
+    prepared.push_back(prepareScene(options, scene, any_ddp, es));
+    total += static_cast<std::int64_t>(es.pairs.size() * prepared.back().planners.size()) * options.seeds;
     out.scenes.push_back(std::move(es));
-    prepared.push_back(std::move(p));
   }
 
   util::ProgressBar bar("experiment", total, "runs", options.progress);
@@ -148,34 +195,9 @@ ExperimentResult runExperiment(const ExperimentOptions& options) {
       for (const auto& planner : p.planners) {
         for (int s = 0; s < options.seeds; ++s) {
           const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(s);
-          const bool film = qi == 0 && s == 0 &&
-                            std::any_of(options.frame_planners.begin(), options.frame_planners.end(),
-                                        [&](const std::string& f) { return canonicalRunPlanner(f) == planner; });
-          const sim::ExecutorOptions& eo = options.executor;
-          ClosedLoopRun run;
-          try {
-            // Positions of the pair, orientation the experiments' fixed one at both ends.
-            run = runClosedLoop(sim, planner, p.sampler, geometry::Pose(q.start.position, eo.orientation),
-                                geometry::Pose(q.goal.position, eo.orientation), seed, options.planner, eo);
-          } catch (const std::exception& e) {
-            run = ClosedLoopRun{};
-            run.scene = es.scene.name;
-            run.planner = planner;
-            run.start = q.start;
-            run.goal = q.goal;
-            run.seed = seed;
-            run.error = e.what();
-            run.result.stop_reason = sim::StopReason::Error;
-          }
-          run.query = q.name;
-          if (film && !run.result.log.empty()) {
-            sim::FrameSheet sheet = sim::renderRunFrames(sim, run.result, options.frames);
-            sheet.scene = run.scene;
-            sheet.planner = planner;
-            sheet.query = q.name;
-            sheet.seed = seed;
-            out.frames.push_back(std::move(sheet));
-          }
+          const bool film = qi == 0 && s == 0 && filmed(options, planner);
+          ClosedLoopRun run = runPair(sim, es.scene.name, q, planner, p.sampler, seed, options);
+          if (film && !run.result.log.empty()) out.frames.push_back(filmRun(sim, run, planner, q.name, seed, options.frames));
           run.result.log.clear();
           run.result.log.shrink_to_fit();
           out.runs.push_back(std::move(run));

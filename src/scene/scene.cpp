@@ -136,15 +136,7 @@ void checkInWorkspace(const Reader& r, const Scene& s, const Eigen::Vector3d& p,
   }
 }
 
-Scene parseNode(const YAML::Node& root, const Reader& r) {
-  Scene s;
-  s.source = r.origin();
-  if (!root || root.IsNull()) r.fail("(file)", "is empty");
-  r.checkKeys(root, "", {"name", "workspace", "end_effector_radius", "default_orientation", "obstacles", "queries"},
-              {"name", "workspace", "obstacles"});
-  s.name = r.text(root["name"], "name");
-
-  const YAML::Node ws = root["workspace"];
+void parseWorkspace(const YAML::Node& ws, const Reader& r, Scene& s) {
   r.checkKeys(ws, "workspace", {"min", "max"}, {"min", "max"});
   s.workspace_min = r.vec3(ws["min"], "workspace.min");
   s.workspace_max = r.vec3(ws["max"], "workspace.max");
@@ -155,7 +147,122 @@ Scene parseNode(const YAML::Node& root, const Reader& r) {
              ws);
     }
   }
+}
 
+Box parseBox(const YAML::Node& o, const std::string& field, const Reader& r) {
+  r.checkKeys(o, field, {"type", "min", "max"}, {"min", "max"});
+  Box b{r.vec3(o["min"], field + ".min"), r.vec3(o["max"], field + ".max")};
+  for (int k = 0; k < 3; ++k) {
+    if (!(b.max[k] > b.min[k])) {
+      r.fail(field, std::string("max.") + axisName(k) + " " + number(b.max[k]) + " <= min." + axisName(k) + " " +
+                        number(b.min[k]),
+             o);
+    }
+  }
+  return b;
+}
+
+Sphere parseSphere(const YAML::Node& o, const std::string& field, const Reader& r) {
+  r.checkKeys(o, field, {"type", "center", "radius"}, {"center", "radius"});
+  Sphere sp{r.vec3(o["center"], field + ".center"), r.scalar(o["radius"], field + ".radius")};
+  if (!(sp.radius > 0)) r.fail(field + ".radius", "must be > 0, got " + number(sp.radius), o["radius"]);
+  return sp;
+}
+
+Mesh parseMesh(const YAML::Node& o, const std::string& field, const Reader& r) {
+  r.checkKeys(o, field, {"type", "file", "position", "orientation", "scale"}, {"file"});
+  Mesh m;
+  m.file = r.text(o["file"], field + ".file");
+  m.path = r.resolve(m.file);
+  if (o["position"]) m.position = r.vec3(o["position"], field + ".position");
+  if (o["orientation"]) m.orientation = r.quaternion(o["orientation"], field + ".orientation");
+  if (o["scale"]) {
+    const YAML::Node sc = o["scale"];
+    if (sc.IsScalar()) {
+      m.scale.setConstant(r.scalar(sc, field + ".scale"));
+    } else {
+      m.scale = r.vec3(sc, field + ".scale");
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (!(m.scale[k] > 0)) r.fail(field + ".scale", "must be > 0, got " + number(m.scale[k]), sc);
+    }
+  }
+  try {
+    m.geometry = readMeshFile(m.path, m.position, m.orientation, m.scale);
+  } catch (const SceneError& e) {
+    r.fail(field + ".file", e.what(), o["file"]);
+  }
+  return m;
+}
+
+Octomap parseOctomap(const YAML::Node& o, const std::string& field, const Reader& r) {
+  r.checkKeys(o, field, {"type", "file", "position"}, {"file"});
+  Octomap m;
+  m.file = r.text(o["file"], field + ".file");
+  m.path = r.resolve(m.file);
+  if (o["position"]) m.position = r.vec3(o["position"], field + ".position");
+  try {
+    m.map = readOctomapFile(m.path, m.position);
+  } catch (const SceneError& e) {
+    r.fail(field + ".file", e.what(), o["file"]);
+  }
+  return m;
+}
+
+Obstacle parseObstacle(const YAML::Node& o, const std::string& field, const Reader& r) {
+  if (!o.IsMap()) r.fail(field, "expected a map, got " + Reader::describe(o), o);
+  if (!o["type"]) r.fail(field + ".type", "missing (box, sphere, mesh or octomap)", o);
+  const std::string type = r.text(o["type"], field + ".type");
+  if (type == "box") return parseBox(o, field, r);
+  if (type == "sphere") return parseSphere(o, field, r);
+  if (type == "mesh") return parseMesh(o, field, r);
+  if (type == "octomap") return parseOctomap(o, field, r);
+  r.fail(field + ".type", "expected \"box\", \"sphere\", \"mesh\" or \"octomap\", got \"" + type + "\"", o["type"]);
+}
+
+// An obstacle that does not reach into the workspace is almost always a unit or sign mistake
+// (millimetres for metres); refuse it rather than plan around nothing.
+void checkReachesWorkspace(const Obstacle& obstacle, const Scene& s, const std::string& field, const YAML::Node& o,
+                           const Reader& r) {
+  const Box extent = bounds(obstacle);
+  const Eigen::Vector3d lo = extent.min;
+  const Eigen::Vector3d hi = extent.max;
+  for (int k = 0; k < 3; ++k) {
+    if (hi[k] < s.workspace_min[k] || lo[k] > s.workspace_max[k]) {
+      r.fail(field, std::string("lies outside the workspace along ") + axisName(k) + ": [" + number(lo[k]) + ", " +
+                        number(hi[k]) + "] does not meet [" + number(s.workspace_min[k]) + ", " +
+                        number(s.workspace_max[k]) + "]",
+             o);
+    }
+  }
+}
+
+void parseQueries(const YAML::Node& qs, const Reader& r, Scene& s) {
+  if (!qs.IsSequence()) r.fail("queries", "expected a list, got " + Reader::describe(qs), qs);
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    const YAML::Node q = qs[i];
+    const std::string field = "queries[" + std::to_string(i) + "]";
+    r.checkKeys(q, field, {"name", "start", "goal"}, {"name", "start", "goal"});
+    Query query;
+    query.name = r.text(q["name"], field + ".name");
+    if (!names.insert(query.name).second) r.fail(field + ".name", "duplicate query name \"" + query.name + "\"", q);
+    query.start = r.pose(q["start"], field + ".start", s.default_orientation);
+    query.goal = r.pose(q["goal"], field + ".goal", s.default_orientation);
+    checkInWorkspace(r, s, query.start.position, field + ".start", q["start"]);
+    checkInWorkspace(r, s, query.goal.position, field + ".goal", q["goal"]);
+    s.queries.push_back(query);
+  }
+}
+
+Scene parseNode(const YAML::Node& root, const Reader& r) {
+  Scene s;
+  s.source = r.origin();
+  if (!root || root.IsNull()) r.fail("(file)", "is empty");
+  r.checkKeys(root, "", {"name", "workspace", "end_effector_radius", "default_orientation", "obstacles", "queries"},
+              {"name", "workspace", "obstacles"});
+  s.name = r.text(root["name"], "name");
+  parseWorkspace(root["workspace"], r, s);
   if (root["end_effector_radius"]) {
     s.end_effector_radius = r.scalar(root["end_effector_radius"], "end_effector_radius");
     if (s.end_effector_radius < 0) {
@@ -167,101 +274,11 @@ Scene parseNode(const YAML::Node& root, const Reader& r) {
   const YAML::Node obstacles = root["obstacles"];
   if (!obstacles.IsSequence()) r.fail("obstacles", "expected a list, got " + Reader::describe(obstacles), obstacles);
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    const YAML::Node o = obstacles[i];
     const std::string field = "obstacles[" + std::to_string(i) + "]";
-    if (!o.IsMap()) r.fail(field, "expected a map, got " + Reader::describe(o), o);
-    if (!o["type"]) r.fail(field + ".type", "missing (box, sphere, mesh or octomap)", o);
-    const std::string type = r.text(o["type"], field + ".type");
-    Eigen::Vector3d lo;
-    Eigen::Vector3d hi;
-    if (type == "box") {
-      r.checkKeys(o, field, {"type", "min", "max"}, {"min", "max"});
-      Box b{r.vec3(o["min"], field + ".min"), r.vec3(o["max"], field + ".max")};
-      for (int k = 0; k < 3; ++k) {
-        if (!(b.max[k] > b.min[k])) {
-          r.fail(field, std::string("max.") + axisName(k) + " " + number(b.max[k]) + " <= min." + axisName(k) + " " +
-                            number(b.min[k]),
-                 o);
-        }
-      }
-      s.obstacles.emplace_back(b);
-    } else if (type == "sphere") {
-      r.checkKeys(o, field, {"type", "center", "radius"}, {"center", "radius"});
-      Sphere sp{r.vec3(o["center"], field + ".center"), r.scalar(o["radius"], field + ".radius")};
-      if (!(sp.radius > 0)) r.fail(field + ".radius", "must be > 0, got " + number(sp.radius), o["radius"]);
-      s.obstacles.emplace_back(sp);
-    } else if (type == "mesh") {
-      r.checkKeys(o, field, {"type", "file", "position", "orientation", "scale"}, {"file"});
-      Mesh m;
-      m.file = r.text(o["file"], field + ".file");
-      m.path = r.resolve(m.file);
-      if (o["position"]) m.position = r.vec3(o["position"], field + ".position");
-      if (o["orientation"]) m.orientation = r.quaternion(o["orientation"], field + ".orientation");
-      if (o["scale"]) {
-        const YAML::Node sc = o["scale"];
-        if (sc.IsScalar()) {
-          m.scale.setConstant(r.scalar(sc, field + ".scale"));
-        } else {
-          m.scale = r.vec3(sc, field + ".scale");
-        }
-        for (int k = 0; k < 3; ++k) {
-          if (!(m.scale[k] > 0)) r.fail(field + ".scale", "must be > 0, got " + number(m.scale[k]), sc);
-        }
-      }
-      try {
-        m.geometry = readMeshFile(m.path, m.position, m.orientation, m.scale);
-      } catch (const SceneError& e) {
-        r.fail(field + ".file", e.what(), o["file"]);
-      }
-      s.obstacles.emplace_back(m);
-    } else if (type == "octomap") {
-      r.checkKeys(o, field, {"type", "file", "position"}, {"file"});
-      Octomap m;
-      m.file = r.text(o["file"], field + ".file");
-      m.path = r.resolve(m.file);
-      if (o["position"]) m.position = r.vec3(o["position"], field + ".position");
-      try {
-        m.map = readOctomapFile(m.path, m.position);
-      } catch (const SceneError& e) {
-        r.fail(field + ".file", e.what(), o["file"]);
-      }
-      s.obstacles.emplace_back(m);
-    } else {
-      r.fail(field + ".type", "expected \"box\", \"sphere\", \"mesh\" or \"octomap\", got \"" + type + "\"", o["type"]);
-    }
-    const Box extent = bounds(s.obstacles.back());
-    lo = extent.min;
-    hi = extent.max;
-    // An obstacle that does not reach into the workspace is almost always a unit or sign
-    // mistake (millimetres for metres); refuse it rather than plan around nothing.
-    for (int k = 0; k < 3; ++k) {
-      if (hi[k] < s.workspace_min[k] || lo[k] > s.workspace_max[k]) {
-        r.fail(field, std::string("lies outside the workspace along ") + axisName(k) + ": [" + number(lo[k]) + ", " +
-                          number(hi[k]) + "] does not meet [" + number(s.workspace_min[k]) + ", " +
-                          number(s.workspace_max[k]) + "]",
-               o);
-      }
-    }
+    s.obstacles.push_back(parseObstacle(obstacles[i], field, r));
+    checkReachesWorkspace(s.obstacles.back(), s, field, obstacles[i], r);
   }
-
-  if (root["queries"]) {
-    const YAML::Node qs = root["queries"];
-    if (!qs.IsSequence()) r.fail("queries", "expected a list, got " + Reader::describe(qs), qs);
-    std::set<std::string> names;
-    for (std::size_t i = 0; i < qs.size(); ++i) {
-      const YAML::Node q = qs[i];
-      const std::string field = "queries[" + std::to_string(i) + "]";
-      r.checkKeys(q, field, {"name", "start", "goal"}, {"name", "start", "goal"});
-      Query query;
-      query.name = r.text(q["name"], field + ".name");
-      if (!names.insert(query.name).second) r.fail(field + ".name", "duplicate query name \"" + query.name + "\"", q);
-      query.start = r.pose(q["start"], field + ".start", s.default_orientation);
-      query.goal = r.pose(q["goal"], field + ".goal", s.default_orientation);
-      checkInWorkspace(r, s, query.start.position, field + ".start", q["start"]);
-      checkInWorkspace(r, s, query.goal.position, field + ".goal", q["goal"]);
-      s.queries.push_back(query);
-    }
-  }
+  if (root["queries"]) parseQueries(root["queries"], r, s);
   return s;
 }
 

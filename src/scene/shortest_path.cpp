@@ -54,103 +54,129 @@ void pullTowardsNeighbours(const CollisionWorld& world, std::vector<Eigen::Vecto
   }
 }
 
-}  // namespace
-
-std::vector<Eigen::Vector3d> shortestPath(const CollisionWorld& world, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                          const ShortestPathOptions& options) {
-  if (!(options.resolution > 0)) throw std::invalid_argument("shortest path: resolution must be > 0");
-  if (!world.isValid(a) || !world.isValid(b)) return {};
-  if (world.segmentFree(a, b)) return {a, b};
-
-  const Scene& s = world.scene();
-  const Eigen::Vector3d extent = s.workspace_max - s.workspace_min;
-  Eigen::Vector3i n;
-  for (int d = 0; d < 3; ++d) n[d] = static_cast<int>(std::floor(extent[d] / options.resolution + 1e-9)) + 1;
-  const double nodes = static_cast<double>(n[0]) * n[1] * n[2];
-  if (nodes > 2e7) throw std::invalid_argument("shortest path: grid of " + std::to_string(nodes) + " nodes is too fine");
-  const int count = n[0] * n[1] * n[2];
-  const int start = count;  // two extra nodes: a and b
-  const int goal = count + 1;
-  const auto position = [&](int id) -> Eigen::Vector3d {
-    if (id == start) return a;
-    if (id == goal) return b;
-    const int i = id % n[0], j = (id / n[0]) % n[1], k = id / (n[0] * n[1]);
-    return s.workspace_min + options.resolution * Eigen::Vector3d(i, j, k);
-  };
-  std::vector<double> clearance(static_cast<std::size_t>(count) + 2);
-  for (int id = 0; id < count + 2; ++id) {
-    const Eigen::Vector3d p = position(id);
-    clearance[static_cast<std::size_t>(id)] = world.inWorkspace(p) ? world.clearance(p).distance : -1.0;
+// The workspace grid the search runs on: its nodes, then two extra nodes for a and b, with the
+// clearance of each.
+class SearchGrid {
+public:
+  SearchGrid(const CollisionWorld& world, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double resolution)
+      : world_(world), a_(a), b_(b), min_(world.scene().workspace_min), resolution_(resolution) {
+    const Eigen::Vector3d extent = world.scene().workspace_max - min_;
+    for (int d = 0; d < 3; ++d) n_[d] = static_cast<int>(std::floor(extent[d] / resolution + 1e-9)) + 1;
+    const double nodes = static_cast<double>(n_[0]) * n_[1] * n_[2];
+    if (nodes > 2e7) throw std::invalid_argument("shortest path: grid of " + std::to_string(nodes) + " nodes is too fine");
+    count_ = n_[0] * n_[1] * n_[2];
+    clearance_.resize(static_cast<std::size_t>(count_) + 2);
+    for (int id = 0; id < count_ + 2; ++id) {
+      const Eigen::Vector3d p = position(id);
+      clearance_[static_cast<std::size_t>(id)] = world.inWorkspace(p) ? world.clearance(p).distance : -1.0;
+    }
   }
+
+  int size() const { return count_ + 2; }
+  int start() const { return count_; }
+  int goal() const { return count_ + 1; }
+  const Eigen::Vector3d& goalPosition() const { return b_; }
+
+  Eigen::Vector3d position(int id) const {
+    if (id == start()) return a_;
+    if (id == goal()) return b_;
+    const int i = id % n_[0], j = (id / n_[0]) % n_[1], k = id / (n_[0] * n_[1]);
+    return min_ + resolution_ * Eigen::Vector3d(i, j, k);
+  }
+
   // Two free balls that overlap cover the segment between their centres.
-  const auto edgeFree = [&](int u, int v) {
-    const double cu = clearance[static_cast<std::size_t>(u)], cv = clearance[static_cast<std::size_t>(v)];
+  bool edgeFree(int u, int v) const {
+    const double cu = clearance_[static_cast<std::size_t>(u)], cv = clearance_[static_cast<std::size_t>(v)];
     if (cu <= 0 || cv <= 0) return false;
     const Eigen::Vector3d pu = position(u), pv = position(v);
-    return cu + cv > (pu - pv).norm() || world.segmentFree(pu, pv);
-  };
+    return cu + cv > (pu - pv).norm() || world_.segmentFree(pu, pv);
+  }
+
   // The grid nodes of the cell around p and their neighbours: a and b connect to those they see.
-  const auto nodesNear = [&](const Eigen::Vector3d& p) {
+  std::vector<int> nodesNear(const Eigen::Vector3d& p) const {
     std::vector<int> out;
-    const Eigen::Vector3d g = (p - s.workspace_min) / options.resolution;
+    const Eigen::Vector3d g = (p - min_) / resolution_;
     for (int k = static_cast<int>(std::floor(g.z())) - 1; k <= static_cast<int>(std::floor(g.z())) + 2; ++k) {
       for (int j = static_cast<int>(std::floor(g.y())) - 1; j <= static_cast<int>(std::floor(g.y())) + 2; ++j) {
         for (int i = static_cast<int>(std::floor(g.x())) - 1; i <= static_cast<int>(std::floor(g.x())) + 2; ++i) {
-          if (i >= 0 && j >= 0 && k >= 0 && i < n[0] && j < n[1] && k < n[2]) out.push_back(i + n[0] * (j + n[1] * k));
+          if (i >= 0 && j >= 0 && k >= 0 && i < n_[0] && j < n_[1] && k < n_[2]) out.push_back(i + n_[0] * (j + n_[1] * k));
         }
       }
     }
     return out;
-  };
-  const std::vector<int> near_a = nodesNear(a), near_b = nodesNear(b);
+  }
 
+  // The 26 neighbours of grid node u.
+  template <typename Visit>
+  void forEachNeighbour(int u, Visit&& visit) const {
+    const int i = u % n_[0], j = (u / n_[0]) % n_[1], k = u / (n_[0] * n_[1]);
+    for (int dk = -1; dk <= 1; ++dk) {
+      for (int dj = -1; dj <= 1; ++dj) {
+        for (int di = -1; di <= 1; ++di) {
+          if ((di | dj | dk) == 0) continue;
+          const int ii = i + di, jj = j + dj, kk = k + dk;
+          if (ii < 0 || jj < 0 || kk < 0 || ii >= n_[0] || jj >= n_[1] || kk >= n_[2]) continue;
+          visit(ii + n_[0] * (jj + n_[1] * kk));
+        }
+      }
+    }
+  }
+
+private:
+  const CollisionWorld& world_;
+  Eigen::Vector3d a_, b_, min_;
+  double resolution_;
+  Eigen::Vector3i n_;
+  int count_{0};
+  std::vector<double> clearance_;
+};
+
+// A* from a to b over the grid (straight-line distance to b as the heuristic); empty when b
+// cannot be reached.
+std::vector<Eigen::Vector3d> gridPath(const SearchGrid& grid) {
+  const int start = grid.start(), goal = grid.goal();
+  const Eigen::Vector3d& b = grid.goalPosition();
+  const std::vector<int> near_a = grid.nodesNear(grid.position(start)), near_b = grid.nodesNear(b);
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> dist(static_cast<std::size_t>(count) + 2, kInf);
-  std::vector<int> parent(static_cast<std::size_t>(count) + 2, -1);
+  std::vector<double> dist(static_cast<std::size_t>(grid.size()), kInf);
+  std::vector<int> parent(static_cast<std::size_t>(grid.size()), -1);
   using Entry = std::pair<double, int>;  // (distance + heuristic, node)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   dist[static_cast<std::size_t>(start)] = 0;
-  open.push({(a - b).norm(), start});
+  open.push({(grid.position(start) - b).norm(), start});
   const auto relax = [&](int u, int v) {
-    const double d = dist[static_cast<std::size_t>(u)] + (position(u) - position(v)).norm();
-    if (d < dist[static_cast<std::size_t>(v)] && edgeFree(u, v)) {
+    const double d = dist[static_cast<std::size_t>(u)] + (grid.position(u) - grid.position(v)).norm();
+    if (d < dist[static_cast<std::size_t>(v)] && grid.edgeFree(u, v)) {
       dist[static_cast<std::size_t>(v)] = d;
       parent[static_cast<std::size_t>(v)] = u;
-      open.push({d + (position(v) - b).norm(), v});
+      open.push({d + (grid.position(v) - b).norm(), v});
     }
   };
   while (!open.empty()) {
     const auto [f, u] = open.top();
     open.pop();
     if (u == goal) break;
-    if (f > dist[static_cast<std::size_t>(u)] + (position(u) - b).norm() + 1e-12) continue;  // stale entry
+    if (f > dist[static_cast<std::size_t>(u)] + (grid.position(u) - b).norm() + 1e-12) continue;  // stale entry
     if (u == start) {
       for (int v : near_a) relax(u, v);
       continue;
     }
-    const int i = u % n[0], j = (u / n[0]) % n[1], k = u / (n[0] * n[1]);
-    for (int dk = -1; dk <= 1; ++dk) {
-      for (int dj = -1; dj <= 1; ++dj) {
-        for (int di = -1; di <= 1; ++di) {
-          if ((di | dj | dk) == 0) continue;
-          const int ii = i + di, jj = j + dj, kk = k + dk;
-          if (ii < 0 || jj < 0 || kk < 0 || ii >= n[0] || jj >= n[1] || kk >= n[2]) continue;
-          relax(u, ii + n[0] * (jj + n[1] * kk));
-        }
-      }
-    }
+    grid.forEachNeighbour(u, [&](int v) { relax(u, v); });
     for (int v : near_b) {
       if (v == u) relax(u, goal);
     }
   }
   if (parent[static_cast<std::size_t>(goal)] < 0) return {};
   std::vector<Eigen::Vector3d> path;
-  for (int v = goal; v >= 0; v = parent[static_cast<std::size_t>(v)]) path.insert(path.begin(), position(v));
+  for (int v = goal; v >= 0; v = parent[static_cast<std::size_t>(v)]) path.insert(path.begin(), grid.position(v));
+  return path;
+}
 
-  // Pull the grid path taut: shortcut, then alternate subdividing, an elastic band and
-  // shortcutting until a pass gains less than 0.1 mm.
+// Pulls a grid path taut: shortcut, then alternate subdividing, an elastic band and
+// shortcutting until a pass gains less than 0.1 mm.
+std::vector<Eigen::Vector3d> pullTaut(const CollisionWorld& world, std::vector<Eigen::Vector3d> path, int passes) {
   path = shortcut(world, path);
-  for (int pass = 0; pass < options.taut_passes; ++pass) {
+  for (int pass = 0; pass < passes; ++pass) {
     std::vector<Eigen::Vector3d> tighter = subdivide(path, 4);
     for (int band = 0; band < 20; ++band) pullTowardsNeighbours(world, tighter);
     tighter = shortcut(world, tighter);
@@ -159,6 +185,18 @@ std::vector<Eigen::Vector3d> shortestPath(const CollisionWorld& world, const Eig
     if (gain < 1e-4) break;
   }
   return path;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> shortestPath(const CollisionWorld& world, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const ShortestPathOptions& options) {
+  if (!(options.resolution > 0)) throw std::invalid_argument("shortest path: resolution must be > 0");
+  if (!world.isValid(a) || !world.isValid(b)) return {};
+  if (world.segmentFree(a, b)) return {a, b};
+  const std::vector<Eigen::Vector3d> path = gridPath(SearchGrid(world, a, b, options.resolution));
+  if (path.empty()) return {};
+  return pullTaut(world, path, options.taut_passes);
 }
 
 std::optional<double> shortestPathLength(const CollisionWorld& world, const Eigen::Vector3d& a, const Eigen::Vector3d& b,

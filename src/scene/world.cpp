@@ -126,6 +126,101 @@ std::shared_ptr<fcl::CollisionGeometryd> meshGeometry(const TriangleMesh& m) {
   return model;
 }
 
+// Boxes and spheres in closed form: what FCL's exact sphere-box and sphere-sphere routines
+// return (checked against them in the tests), without the solver's set-up per call.
+DistanceResult boxDistance(const Box& box, const Eigen::Vector3d& p) {
+  DistanceResult r;
+  const Eigen::Vector3d q = p.cwiseMax(box.min).cwiseMin(box.max);
+  if (q != p) {
+    r.nearest_point = q;
+    r.distance = (p - q).norm();
+    return r;
+  }
+  // Inside or on the surface: out through the nearest face.
+  const Eigen::Vector3d below = p - box.min, above = box.max - p;
+  int axis = 0;
+  bool up = false;
+  double depth = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    if (below[k] < depth) depth = below[k], axis = k, up = false;
+    if (above[k] < depth) depth = above[k], axis = k, up = true;
+  }
+  r.nearest_point = p;
+  r.nearest_point[axis] = up ? box.max[axis] : box.min[axis];
+  r.distance = -depth;
+  return r;
+}
+
+DistanceResult sphereDistance(const Sphere& sphere, const Eigen::Vector3d& p) {
+  DistanceResult r;
+  const Eigen::Vector3d v = p - sphere.center;
+  const double n = v.norm();
+  r.distance = n - sphere.radius;
+  r.nearest_point = sphere.center + sphere.radius * (n > 1e-12 ? Eigen::Vector3d(v / n) : Eigen::Vector3d::UnitZ());
+  return r;
+}
+
+// FCL's distance to a mesh is unsigned: the nearest triangle gives the surface point, and the
+// pseudo-normal of its nearest feature tells inside from outside (an open mesh, without
+// normals, has no inside).
+void signMeshDistance(const TriangleMesh& mesh, const PseudoNormals* normals, const fcl::DistanceResultd& result,
+                      const Eigen::Vector3d& p, DistanceResult& r) {
+  // The triangle's index is FCL's primitive id of the mesh (b2, or b1 where FCL swapped the pair).
+  const std::size_t t = static_cast<std::size_t>(result.b2 >= 0 ? result.b2 : result.b1);
+  const Eigen::Vector3i& tri = mesh.triangles.at(t);
+  int feature = 0;
+  r.nearest_point = closestOnTriangle(p, mesh.vertices[static_cast<std::size_t>(tri[0])],
+                                      mesh.vertices[static_cast<std::size_t>(tri[1])],
+                                      mesh.vertices[static_cast<std::size_t>(tri[2])], feature);
+  r.distance = (p - r.nearest_point).norm();
+  if (normals && (p - r.nearest_point).dot(normals->at(t, feature, tri)) < 0) r.distance = -r.distance;
+}
+
+// FCL's octree distance leaves the nearest points at zero: take them from the occupied cells
+// within the distance found (octomap's bounding-box iterator), nearest first.
+void nearestOccupiedCell(const octomap::OcTree& tree, const Eigen::Vector3d& translation, const Eigen::Vector3d& p,
+                         DistanceResult& r) {
+  const Eigen::Vector3d local = p - translation;
+  const double reach = r.distance * (1 + 1e-9) + 1e-9;
+  const octomap::point3d lo(static_cast<float>(local.x() - reach), static_cast<float>(local.y() - reach),
+                            static_cast<float>(local.z() - reach));
+  const octomap::point3d hi(static_cast<float>(local.x() + reach), static_cast<float>(local.y() + reach),
+                            static_cast<float>(local.z() + reach));
+  double best = std::numeric_limits<double>::infinity();
+  for (auto it = tree.begin_leafs_bbx(lo, hi); it != tree.end_leafs_bbx(); ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    const Eigen::Vector3d centre(c.x(), c.y(), c.z());
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * it.getSize());
+    const Eigen::Vector3d q = local.cwiseMax(centre - half).cwiseMin(centre + half);
+    const double d = (local - q).norm();
+    if (d < best) {
+      best = d;
+      r.nearest_point = q + translation;
+    }
+  }
+}
+
+// Penetrating: FCL's contact query, whose sphere-box and sphere-sphere routines give the exact
+// depth and normal (for an octomap: those of the occupied cell that holds p). FCL 0.7's
+// signed-distance query through libccd is not exact: for a point straight below a box it
+// reports the distance to a corner.
+void penetration(const fcl::CollisionObjectd& probe_object, const fcl::CollisionObjectd& object, const Eigen::Vector3d& p,
+                 DistanceResult& r) {
+  fcl::CollisionRequestd contact_request(1, true);
+  contact_request.gjk_solver_type = fcl::GST_LIBCCD;
+  fcl::CollisionResultd contact;
+  fcl::collide(&probe_object, &object, contact_request, contact);
+  if (contact.numContacts() > 0) {
+    const auto& c = contact.getContact(0);
+    r.distance = -c.penetration_depth;
+    r.nearest_point = p - c.penetration_depth * c.normal;  // normal points from the surface point to p
+  } else {
+    r.distance = 0.0;
+    r.nearest_point = p;
+  }
+}
+
 }  // namespace
 
 CollisionWorld::CollisionWorld(const Scene& scene) : scene_(scene), impl_(std::make_unique<Impl>()) {
@@ -194,102 +289,29 @@ DistanceResult CollisionWorld::Impl::signedDistance(std::size_t i, const Eigen::
                                                     fcl::CollisionObjectd& probe_object, bool nearest) const {
   const Entry& e = entries[i];
   DistanceResult r;
-  r.obstacle = e.obstacle;
-  // Boxes and spheres in closed form: what FCL's exact sphere-box and sphere-sphere routines
-  // return (checked against them in the tests), without the solver's set-up per call.
   if (e.box != nullptr) {
-    const Eigen::Vector3d q = p.cwiseMax(e.box->min).cwiseMin(e.box->max);
-    if (q != p) {
-      r.nearest_point = q;
-      r.distance = (p - q).norm();
-      return r;
-    }
-    // Inside or on the surface: out through the nearest face.
-    const Eigen::Vector3d below = p - e.box->min, above = e.box->max - p;
-    int axis = 0;
-    bool up = false;
-    double depth = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < 3; ++k) {
-      if (below[k] < depth) depth = below[k], axis = k, up = false;
-      if (above[k] < depth) depth = above[k], axis = k, up = true;
-    }
-    r.nearest_point = p;
-    r.nearest_point[axis] = up ? e.box->max[axis] : e.box->min[axis];
-    r.distance = -depth;
-    return r;
-  }
-  if (e.sphere != nullptr) {
-    const Eigen::Vector3d v = p - e.sphere->center;
-    const double n = v.norm();
-    r.distance = n - e.sphere->radius;
-    r.nearest_point = e.sphere->center + e.sphere->radius * (n > 1e-12 ? Eigen::Vector3d(v / n) : Eigen::Vector3d::UnitZ());
-    return r;
-  }
-  fcl::DistanceRequestd distance_request;
-  distance_request.enable_nearest_points = true;
-  distance_request.gjk_solver_type = fcl::GST_LIBCCD;
-  fcl::DistanceResultd result;
-  fcl::distance(&probe_object, e.object.get(), distance_request, result);
-  if (e.mesh != nullptr) {
-    // FCL's distance to a mesh is unsigned: the nearest triangle (result.b2) gives the surface
-    // point, and the pseudo-normal of its nearest feature tells inside from outside.
-    // The triangle's index is FCL's primitive id of the mesh (b2, or b1 where FCL swapped the pair).
-    const std::size_t t = static_cast<std::size_t>(result.b2 >= 0 ? result.b2 : result.b1);
-    const Eigen::Vector3i& tri = e.mesh->triangles.at(t);
-    int feature = 0;
-    r.nearest_point = closestOnTriangle(p, e.mesh->vertices[static_cast<std::size_t>(tri[0])],
-                                        e.mesh->vertices[static_cast<std::size_t>(tri[1])],
-                                        e.mesh->vertices[static_cast<std::size_t>(tri[2])], feature);
-    r.distance = (p - r.nearest_point).norm();
-    if (e.normals && (p - r.nearest_point).dot(e.normals->at(t, feature, tri)) < 0) r.distance = -r.distance;
-    return r;
-  }
-  r.distance = result.min_distance;
-  r.nearest_point = result.nearest_points[1];
-  if (e.octree && r.distance > 0.0) {
-    if (!nearest) return r;
-    // FCL's octree distance leaves the nearest points at zero: take them from the occupied
-    // cells within the distance found (octomap's bounding-box iterator), nearest first.
-    const auto& tree = *e.tree;
-    const Eigen::Vector3d local = p - e.object->getTranslation();
-    const double reach = r.distance * (1 + 1e-9) + 1e-9;
-    const octomap::point3d lo(static_cast<float>(local.x() - reach), static_cast<float>(local.y() - reach),
-                              static_cast<float>(local.z() - reach));
-    const octomap::point3d hi(static_cast<float>(local.x() + reach), static_cast<float>(local.y() + reach),
-                              static_cast<float>(local.z() + reach));
-    double best = std::numeric_limits<double>::infinity();
-    for (auto it = tree.begin_leafs_bbx(lo, hi); it != tree.end_leafs_bbx(); ++it) {
-      if (!tree.isNodeOccupied(*it)) continue;
-      const octomap::point3d c = it.getCoordinate();
-      const Eigen::Vector3d centre(c.x(), c.y(), c.z());
-      const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * it.getSize());
-      const Eigen::Vector3d q = local.cwiseMax(centre - half).cwiseMin(centre + half);
-      const double d = (local - q).norm();
-      if (d < best) {
-        best = d;
-        r.nearest_point = q + e.object->getTranslation();
+    r = boxDistance(*e.box, p);
+  } else if (e.sphere != nullptr) {
+    r = sphereDistance(*e.sphere, p);
+  } else {
+    fcl::DistanceRequestd distance_request;
+    distance_request.enable_nearest_points = true;
+    distance_request.gjk_solver_type = fcl::GST_LIBCCD;
+    fcl::DistanceResultd result;
+    fcl::distance(&probe_object, e.object.get(), distance_request, result);
+    if (e.mesh != nullptr) {
+      signMeshDistance(*e.mesh, e.normals.get(), result, p, r);
+    } else {
+      r.distance = result.min_distance;
+      r.nearest_point = result.nearest_points[1];
+      if (e.octree && r.distance > 0.0) {
+        if (nearest) nearestOccupiedCell(*e.tree, e.object->getTranslation(), p, r);
+      } else if (r.distance <= 0.0) {
+        penetration(probe_object, *e.object, p, r);
       }
     }
-    return r;
   }
-  if (r.distance <= 0.0) {
-    // Penetrating: FCL's contact query, whose sphere-box and sphere-sphere routines give the
-    // exact depth and normal (for an octomap: those of the occupied cell that holds p). FCL
-    // 0.7's signed-distance query through libccd is not exact: for a point straight below a
-    // box it reports the distance to a corner.
-    fcl::CollisionRequestd contact_request(1, true);
-    contact_request.gjk_solver_type = fcl::GST_LIBCCD;
-    fcl::CollisionResultd contact;
-    fcl::collide(&probe_object, e.object.get(), contact_request, contact);
-    if (contact.numContacts() > 0) {
-      const auto& c = contact.getContact(0);
-      r.distance = -c.penetration_depth;
-      r.nearest_point = p - c.penetration_depth * c.normal;  // normal points from the surface point to p
-    } else {
-      r.distance = 0.0;
-      r.nearest_point = p;
-    }
-  }
+  r.obstacle = e.obstacle;
   return r;
 }
 

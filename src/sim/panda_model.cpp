@@ -112,10 +112,9 @@ void checkOptions(const PandaModelOptions& o) {
          " is not within 1..8192");
 }
 
-}  // namespace
-
-std::string pandaMjcf(const scene::Scene& scene, const PandaModelOptions& options) {
-  checkOptions(options);
+// The robot's collision geoms, by body: the capsules moved from base coordinates into their
+// link's frame, and the boxes (base foot, hand, fingers).
+std::vector<std::string> robotGeoms(const PandaModelOptions& options) {
   // Link frames at q = 0, to move the capsules (written in base coordinates) into link frames.
   const PandaFrames zero = pandaFrames(Vector7d::Zero());
   std::vector<Eigen::Isometry3d> body_frame(kHandBody + 1, Eigen::Isometry3d::Identity());
@@ -137,16 +136,57 @@ std::string pandaMjcf(const scene::Scene& scene, const PandaModelOptions& option
                   << vec(b.half) << "\"" << robot_contact
                   << (b.body == kHandBody ? " rgba=\"0.25 0.25 0.28 1\"" : " rgba=\"0.92 0.92 0.95 1\"") << "/>\n";
   }
+  std::vector<std::string> out;
+  for (const auto& g : geoms) out.push_back(g.str());
+  return out;
+}
 
-  // Obstacles: static geoms of the world body. Ghost obstacles keep their contacts in
-  // mjData.contact (so they are counted) but a gap larger than any penetration keeps them out
-  // of the constraint solver, so they exert no force.
-  const std::string ghost = options.solid_obstacles ? "" : " gap=\"10\"";
+// The obstacles as MuJoCo sees them: mesh assets and static geoms of the world body.
+struct ObstacleXml {
+  std::string assets;
+  std::string geoms;
+};
+
+// MuJoCo collides a mesh through its convex hull: each connected piece of the mesh is a geom of
+// its own, so a table of boxes collides exactly and a concave piece as its hull. The vertices
+// are in the world frame; a mesh geom without pos sits where they say.
+void addMeshPieces(const scene::TriangleMesh& mesh, const std::string& name, const std::string& common, ObstacleXml& xml) {
   std::ostringstream mesh_assets;
   std::ostringstream geoms_out;
+  const auto pieces = scene::connectedPieces(mesh);
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const std::string piece = name + "_p" + std::to_string(k);
+    mesh_assets << "<mesh name=\"" << piece << "\" vertex=\"";
+    std::map<int, int> local;
+    for (int t : pieces[k]) {
+      for (int c = 0; c < 3; ++c) {
+        const int v = mesh.triangles[static_cast<std::size_t>(t)][c];
+        if (local.emplace(v, static_cast<int>(local.size())).second) {
+          mesh_assets << (local.size() > 1 ? " " : "") << vec(mesh.vertices[static_cast<std::size_t>(v)]);
+        }
+      }
+    }
+    mesh_assets << "\" face=\"";
+    for (std::size_t t = 0; t < pieces[k].size(); ++t) {
+      const Eigen::Vector3i& tri = mesh.triangles[static_cast<std::size_t>(pieces[k][t])];
+      mesh_assets << (t > 0 ? " " : "") << local[tri[0]] << " " << local[tri[1]] << " " << local[tri[2]];
+    }
+    mesh_assets << "\"/>\n";
+    geoms_out << "<geom name=\"" << piece << "\" type=\"mesh\" mesh=\"" << piece << "\"" << common << "/>\n";
+  }
+  xml.assets += mesh_assets.str();
+  xml.geoms += geoms_out.str();
+}
+
+// Ghost obstacles keep their contacts in mjData.contact (so they are counted) but a gap larger
+// than any penetration keeps them out of the constraint solver, so they exert no force.
+ObstacleXml obstacleXml(const scene::Scene& scene, const PandaModelOptions& options) {
+  const std::string ghost = options.solid_obstacles ? "" : " gap=\"10\"";
+  ObstacleXml xml;
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const std::string name = kObstacleGeomPrefix + std::to_string(i);
     const std::string common = " contype=\"0\" conaffinity=\"1\" group=\"2\" rgba=\"0.95 0.55 0.15 0.45\"" + ghost;
+    std::ostringstream geoms_out;
     const auto box = [&](const std::string& geom, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
       geoms_out << "<geom name=\"" << geom << "\" type=\"box\" pos=\"" << vec(0.5 * (lo + hi)) << "\" size=\""
         << vec(0.5 * (hi - lo)) << "\"" << common << "/>\n";
@@ -158,59 +198,22 @@ std::string pandaMjcf(const scene::Scene& scene, const PandaModelOptions& option
       geoms_out << "<geom name=\"" << name << "\" type=\"sphere\" pos=\"" << vec(sp->center) << "\" size=\""
         << num(sp->radius) << "\"" << common << "/>\n";
     } else if (const auto* m = std::get_if<scene::Mesh>(&o)) {
-      // MuJoCo collides a mesh through its convex hull: each connected piece of the mesh is a
-      // geom of its own, so a table of boxes collides exactly and a concave piece as its hull.
-      // The vertices are in the world frame; a mesh geom without pos sits where they say.
-      const auto pieces = scene::connectedPieces(*m->geometry);
-      for (std::size_t k = 0; k < pieces.size(); ++k) {
-        const std::string piece = name + "_p" + std::to_string(k);
-        mesh_assets << "<mesh name=\"" << piece << "\" vertex=\"";
-        std::map<int, int> local;
-        for (int t : pieces[k]) {
-          for (int c = 0; c < 3; ++c) {
-            const int v = m->geometry->triangles[static_cast<std::size_t>(t)][c];
-            if (local.emplace(v, static_cast<int>(local.size())).second) {
-              mesh_assets << (local.size() > 1 ? " " : "") << vec(m->geometry->vertices[static_cast<std::size_t>(v)]);
-            }
-          }
-        }
-        mesh_assets << "\" face=\"";
-        for (std::size_t t = 0; t < pieces[k].size(); ++t) {
-          const Eigen::Vector3i& tri = m->geometry->triangles[static_cast<std::size_t>(pieces[k][t])];
-          mesh_assets << (t > 0 ? " " : "") << local[tri[0]] << " " << local[tri[1]] << " " << local[tri[2]];
-        }
-        mesh_assets << "\"/>\n";
-        geoms_out << "<geom name=\"" << piece << "\" type=\"mesh\" mesh=\"" << piece << "\"" << common << "/>\n";
-      }
+      addMeshPieces(*m->geometry, name, common, xml);
     } else {
       const auto& cells = std::get<scene::Octomap>(o).map->cells;
       for (std::size_t k = 0; k < cells.size(); ++k) box(name + "_c" + std::to_string(k), cells[k].min, cells[k].max);
     }
+    xml.geoms += geoms_out.str();
   }
+  return xml;
+}
 
+// The arm: bodies nested in DH order. Craig's Rx(alpha) Tx(a) Rz(q) Tz(d) equals the fixed
+// transform Tx(a) Rx(alpha) Tz(d) followed by Rz(q), because Rz and Tz commute: so each body
+// sits at (a, -d sin alpha, d cos alpha) turned by alpha about x, with its hinge on local z.
+std::string armBodies(const std::vector<std::string>& geoms, const PandaModelOptions& options) {
   std::ostringstream x;
-  x << "<mujoco model=\"panda_" << scene.name << "\">\n"
-    << "<compiler angle=\"radian\"/>\n"
-    << "<option timestep=\"" << num(options.timestep) << "\" gravity=\"0 0 -9.81\" integrator=\"Euler\"/>\n"
-    // Room for a hand pressed flat against a box (MuJoCo 2.2 sizes these buffers at load).
-    << "<size nconmax=\"400\" njmax=\"2000\"/>\n"
-    << "<visual><global offwidth=\"" << options.offscreen_width << "\" offheight=\"" << options.offscreen_height
-    << "\"/><quality shadowsize=\"1024\"/></visual>\n"
-    << "<asset><texture type=\"skybox\" builtin=\"gradient\" rgb1=\"1 1 1\" rgb2=\"0.80 0.84 0.90\" width=\"64\""
-       " height=\"64\"/><texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.84 0.86\" rgb2=\"0.72 0.74 0.77\""
-       " width=\"256\" height=\"256\"/><material name=\"grid\" texture=\"grid\" texrepeat=\"8 8\"/>"
-    << mesh_assets.str() << "</asset>\n"
-    << "<worldbody>\n"
-    << "<light name=\"top\" pos=\"0.4 -0.6 2.0\" dir=\"-0.2 0.3 -1\" directional=\"true\" diffuse=\"0.7 0.7 0.7\"/>\n";
-  if (options.floor)
-    x << "<geom name=\"floor\" type=\"plane\" size=\"1.5 1.5 0.05\" material=\"grid\" contype=\"0\" conaffinity=\"1\""
-         " group=\"0\"/>\n";
-  x << geoms_out.str();
-
-  // The arm: bodies nested in DH order. Craig's Rx(alpha) Tx(a) Rz(q) Tz(d) equals the fixed
-  // transform Tx(a) Rx(alpha) Tz(d) followed by Rz(q), because Rz and Tz commute: so each body
-  // sits at (a, -d sin alpha, d cos alpha) turned by alpha about x, with its hinge on local z.
-  x << "<body name=\"panda_link0\">\n" << geoms[0].str();
+  x << "<body name=\"panda_link0\">\n" << geoms[0];
   const std::string limit_solref = num(options.joint_limit_timeconst) + " 1";
   for (int i = 0; i < kPandaDof; ++i) {
     const DhRow& dh = kPandaDh[i];
@@ -222,7 +225,7 @@ std::string pandaMjcf(const scene::Scene& scene, const PandaModelOptions& option
       << "<joint name=\"panda_joint" << n << "\" type=\"hinge\" axis=\"0 0 1\" limited=\"true\" range=\""
       << num(kJointLowerLimit[i]) << " " << num(kJointUpperLimit[i]) << "\" solreflimit=\"" << limit_solref
       << "\"/>\n"
-      << geoms[n].str();
+      << geoms[n];
   }
   // Flange and hand. The hand's inertia is given in the flange frame: rotate it into the hand.
   const Eigen::Matrix3d flange_in_hand =
@@ -231,19 +234,50 @@ std::string pandaMjcf(const scene::Scene& scene, const PandaModelOptions& option
     << "<body name=\"panda_hand\" pos=\"0 0 " << num(kFlangeOffset) << "\" quat=\""
     << quat(Eigen::Quaterniond(Eigen::AngleAxisd(kHandYaw, Eigen::Vector3d::UnitZ()))) << "\">\n"
     << inertial(kHandInertia, flange_in_hand) << "\n"
-    << geoms[kHandBody].str() << "<site name=\"" << kTcpSiteName << "\" pos=\"0 0 " << num(kHandTcpOffset)
+    << geoms[kHandBody] << "<site name=\"" << kTcpSiteName << "\" pos=\"0 0 " << num(kHandTcpOffset)
     << "\" size=\"0.005\" rgba=\"0.1 0.8 0.1 1\" group=\"3\"/>\n"
     << "</body>\n";
   for (int i = 0; i < kPandaDof; ++i) x << "</body>\n";
-  x << "</body>\n</worldbody>\n";
+  x << "</body>\n";
+  return x.str();
+}
 
-  // Torque-controlled joints: ctrl is the joint torque, clamped by MuJoCo to the Panda's limits.
+// Torque-controlled joints: ctrl is the joint torque, clamped by MuJoCo to the Panda's limits.
+std::string actuators() {
+  std::ostringstream x;
   x << "<actuator>\n";
   for (int i = 0; i < kPandaDof; ++i)
     x << "<motor name=\"panda_motor" << i + 1 << "\" joint=\"panda_joint" << i + 1
       << "\" gear=\"1\" ctrllimited=\"true\" ctrlrange=\"" << num(-kJointTorqueLimit[i]) << " "
       << num(kJointTorqueLimit[i]) << "\"/>\n";
-  x << "</actuator>\n</mujoco>\n";
+  x << "</actuator>\n";
+  return x.str();
+}
+
+}  // namespace
+
+std::string pandaMjcf(const scene::Scene& scene, const PandaModelOptions& options) {
+  checkOptions(options);
+  const std::vector<std::string> geoms = robotGeoms(options);
+  const ObstacleXml obstacles = obstacleXml(scene, options);
+  std::ostringstream x;
+  x << "<mujoco model=\"panda_" << scene.name << "\">\n"
+    << "<compiler angle=\"radian\"/>\n"
+    << "<option timestep=\"" << num(options.timestep) << "\" gravity=\"0 0 -9.81\" integrator=\"Euler\"/>\n"
+    // Room for a hand pressed flat against a box (MuJoCo 2.2 sizes these buffers at load).
+    << "<size nconmax=\"400\" njmax=\"2000\"/>\n"
+    << "<visual><global offwidth=\"" << options.offscreen_width << "\" offheight=\"" << options.offscreen_height
+    << "\"/><quality shadowsize=\"1024\"/></visual>\n"
+    << "<asset><texture type=\"skybox\" builtin=\"gradient\" rgb1=\"1 1 1\" rgb2=\"0.80 0.84 0.90\" width=\"64\""
+       " height=\"64\"/><texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.84 0.86\" rgb2=\"0.72 0.74 0.77\""
+       " width=\"256\" height=\"256\"/><material name=\"grid\" texture=\"grid\" texrepeat=\"8 8\"/>"
+    << obstacles.assets << "</asset>\n"
+    << "<worldbody>\n"
+    << "<light name=\"top\" pos=\"0.4 -0.6 2.0\" dir=\"-0.2 0.3 -1\" directional=\"true\" diffuse=\"0.7 0.7 0.7\"/>\n";
+  if (options.floor)
+    x << "<geom name=\"floor\" type=\"plane\" size=\"1.5 1.5 0.05\" material=\"grid\" contype=\"0\" conaffinity=\"1\""
+         " group=\"0\"/>\n";
+  x << obstacles.geoms << armBodies(geoms, options) << "</worldbody>\n" << actuators() << "</mujoco>\n";
   return x.str();
 }
 

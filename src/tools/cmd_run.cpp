@@ -102,17 +102,76 @@ std::string plannerName(const std::string& name, const char* flag) {
   }
 }
 
+struct RunFlags {
+  std::string scene, models, planner, log, frames;
+  QueryFlags query;
+  bool json = false;
+  int path_decimation = 50;
+  int frame_count = 8;
+  LoopFlags loop;
+  SamplerFlags flags;
+};
+
+// The run in words: how it ended, what the planners did, the files written.
+void printRun(const std::string& planner, const scene::Scene& scene, const run::ClosedLoopRun& closed, const RunFlags& opt) {
+  const sim::ExecutionResult& r = closed.result;
+  const double median_ms = r.plan_time_ms.empty() ? 0.0 : util::median(r.plan_time_ms);
+  std::printf("%s in %s: ", planner.c_str(), scene.name.c_str());
+  if (r.reached) {
+    std::printf("reached the goal in %.1f s of simulated time", r.time_to_goal_s);
+  } else {
+    std::printf("did not reach the goal (%s after %.1f s of simulated time, %.3f m from it)", sim::toString(r.stop_reason),
+                r.sim_time_s, r.final_goal_distance_m);
+  }
+  std::printf("; %d replans; arm touched an obstacle in %d control steps, end effector in %d; "
+              "EE min clearance %.3f m; executed path %.2f m\n",
+              r.replans, r.arm_collisions, r.ee_collisions, r.ee_min_clearance, r.path_length_m);
+  std::printf("plans: %d (%d valid by the planner's check, %d failed), median %.0f ms; simulated/wall time %.1fx "
+              "(%.2f s wall, %.0fx for simulation alone)\n",
+              closed.planner_stats.plans, closed.planner_stats.valid_plans, closed.planner_stats.failed_plans, median_ms,
+              r.realTimeFactor(), r.wall_time_s, r.simulationRealTimeFactor());
+  if (!opt.log.empty()) std::printf("log: %s (%zu rows)\n", opt.log.c_str(), r.log.size());
+  if (!opt.frames.empty()) std::printf("frames: %s\n", opt.frames.c_str());
+}
+
+void executeRun(RunFlags& opt) {
+  const scene::Scene scene = scene::loadScene(opt.scene);
+  const std::string planner = plannerName(opt.planner, "--planner");
+  auto [start, goal] = resolveQuery(scene, opt.query);
+  sim::ExecutorOptions eo;
+  run::RunPlannerOptions po;
+  sim::PandaModelOptions mo;
+  opt.loop.apply(eo, po, mo);
+  eo.path_decimation = opt.path_decimation;
+  start.orientation = goal.orientation = eo.orientation;
+  po.sampler = opt.flags.resolve();
+
+  std::shared_ptr<const sampling::DiffusionSampler> sampler;
+  if (run::isDiffusionRunPlanner(planner)) {
+    if (opt.models.empty()) throw UsageError("--models DIR is needed for the diffusion planner " + planner);
+    sampler = std::make_shared<const sampling::DiffusionSampler>(std::make_shared<const scene::CollisionWorld>(scene),
+                                                                 sampling::ModelSet::loadDirectory(opt.models, scene, opt.flags.device));
+  }
+  seedOmpl(po.sampler.seed);
+
+  sim::Simulator simulator(scene, mo);
+  run::ClosedLoopRun closed = run::runClosedLoop(simulator, planner, sampler, start, goal, po.sampler.seed, po, eo);
+  closed.query = opt.query.query;
+  if (!opt.log.empty()) sim::writeCsvLog(opt.log, closed.result);
+  if (!opt.frames.empty()) {
+    sim::FrameOptions fo;
+    fo.count = opt.frame_count;
+    sim::writePng(opt.frames, sim::renderRunFrames(simulator, closed.result, fo).image);
+  }
+  if (opt.json) {
+    std::printf("%s\n", run::toJson(closed, -1).c_str());
+    return;
+  }
+  printRun(planner, scene, closed, opt);
+}
+
 void addRun(CLI::App& app) {
-  struct Options {
-    std::string scene, models, planner, log, frames;
-    QueryFlags query;
-    bool json = false;
-    int path_decimation = 50;
-    int frame_count = 8;
-    LoopFlags loop;
-    SamplerFlags flags;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<RunFlags>();
   auto* cmd = app.add_subcommand("run", "Execute one start/goal task on the simulated Panda in the receding-horizon loop");
   cmd->add_option("--scene", opt->scene, "Scene file (YAML)")->required();
   cmd->add_option("--planner", opt->planner,
@@ -130,58 +189,7 @@ void addRun(CLI::App& app) {
   opt->loop.add(*cmd);
   opt->flags.options = run::loopSamplerOptions();
   opt->flags.add(*cmd, false);
-  cmd->callback([opt]() {
-    const scene::Scene scene = scene::loadScene(opt->scene);
-    const std::string planner = plannerName(opt->planner, "--planner");
-    auto [start, goal] = resolveQuery(scene, opt->query);
-    sim::ExecutorOptions eo;
-    run::RunPlannerOptions po;
-    sim::PandaModelOptions mo;
-    opt->loop.apply(eo, po, mo);
-    eo.path_decimation = opt->path_decimation;
-    start.orientation = goal.orientation = eo.orientation;
-    po.sampler = opt->flags.resolve();
-
-    std::shared_ptr<const sampling::DiffusionSampler> sampler;
-    if (run::isDiffusionRunPlanner(planner)) {
-      if (opt->models.empty()) throw UsageError("--models DIR is needed for the diffusion planner " + planner);
-      sampler = std::make_shared<const sampling::DiffusionSampler>(std::make_shared<const scene::CollisionWorld>(scene),
-                                                                   sampling::ModelSet::loadDirectory(opt->models, scene, opt->flags.device));
-    }
-    seedOmpl(po.sampler.seed);
-
-    sim::Simulator simulator(scene, mo);
-    run::ClosedLoopRun closed = run::runClosedLoop(simulator, planner, sampler, start, goal, po.sampler.seed, po, eo);
-    closed.query = opt->query.query;
-    if (!opt->log.empty()) sim::writeCsvLog(opt->log, closed.result);
-    if (!opt->frames.empty()) {
-      sim::FrameOptions fo;
-      fo.count = opt->frame_count;
-      sim::writePng(opt->frames, sim::renderRunFrames(simulator, closed.result, fo).image);
-    }
-    const sim::ExecutionResult& r = closed.result;
-    if (opt->json) {
-      std::printf("%s\n", run::toJson(closed, -1).c_str());
-      return;
-    }
-    const double median_ms = r.plan_time_ms.empty() ? 0.0 : util::median(r.plan_time_ms);
-    std::printf("%s in %s: ", planner.c_str(), scene.name.c_str());
-    if (r.reached) {
-      std::printf("reached the goal in %.1f s of simulated time", r.time_to_goal_s);
-    } else {
-      std::printf("did not reach the goal (%s after %.1f s of simulated time, %.3f m from it)", sim::toString(r.stop_reason),
-                  r.sim_time_s, r.final_goal_distance_m);
-    }
-    std::printf("; %d replans; arm touched an obstacle in %d control steps, end effector in %d; "
-                "EE min clearance %.3f m; executed path %.2f m\n",
-                r.replans, r.arm_collisions, r.ee_collisions, r.ee_min_clearance, r.path_length_m);
-    std::printf("plans: %d (%d valid by the planner's check, %d failed), median %.0f ms; simulated/wall time %.1fx "
-                "(%.2f s wall, %.0fx for simulation alone)\n",
-                closed.planner_stats.plans, closed.planner_stats.valid_plans, closed.planner_stats.failed_plans, median_ms,
-                r.realTimeFactor(), r.wall_time_s, r.simulationRealTimeFactor());
-    if (!opt->log.empty()) std::printf("log: %s (%zu rows)\n", opt->log.c_str(), r.log.size());
-    if (!opt->frames.empty()) std::printf("frames: %s\n", opt->frames.c_str());
-  });
+  cmd->callback([opt]() { executeRun(*opt); });
 }
 
 void addExperiment(CLI::App& app) {
