@@ -15,7 +15,6 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
-set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/lib")
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -54,6 +53,22 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 include(GNUInstallDirs)
+# The installed programs and libraries find the package's libraries relative to themselves,
+# so that a tree installed with `cmake --install build --prefix DIR` runs from DIR.
+file(RELATIVE_PATH OMPL_DDP_LIB_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${OMPL_DDP_LIB_FROM_BIN}")
+
+# The plotting scripts that ddp runs are installed in <prefix>/share/ompl_ddp and found from
+# ddp's own place (util/package_data.h); the build tree keeps copies in build/share/ompl_ddp,
+# beside build/ddp, so that both find them the same way.
+set(OMPL_DDP_SCRIPTS scripts/plot_studies.py scripts/plot_runs.py)
+set(OMPL_DDP_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/ompl_ddp)
+file(RELATIVE_PATH OMPL_DDP_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/ompl_ddp)
+set(OMPL_DDP_BUILD_DATA_FROM_BIN share/ompl_ddp)
+foreach(script ${OMPL_DDP_SCRIPTS})
+  get_filename_component(name ${script} NAME)
+  configure_file(${script} ${CMAKE_BINARY_DIR}/${OMPL_DDP_BUILD_DATA_FROM_BIN}/${name} COPYONLY)
+endforeach()
 
 # Helper: project warnings on a target, without touching third-party headers (all system).
 function(ompl_ddp_warnings target)
@@ -138,6 +153,7 @@ install(TARGETS ${OMPL_DDP_EXPORTED} ddp EXPORT ompl_ddpTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ompl_ddp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${OMPL_DDP_SCRIPTS} DESTINATION ${OMPL_DDP_INSTALL_DATADIR})
 install(EXPORT ompl_ddpTargets NAMESPACE ompl_ddp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ompl_ddp)
 configure_package_config_file(cmake/ompl_ddpConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ompl_ddpConfig.cmake

@@ -8,14 +8,12 @@ target_link_libraries(ddp PRIVATE ompl_ddp_core CLI11::CLI11 nlohmann_json::nloh
 if(OMPL_DDP_WITH_TORCH)
   target_sources(ddp PRIVATE cmd_model.cpp cmd_plan.cpp cmd_bench.cpp cmd_report.cpp)
   target_link_libraries(ddp PRIVATE ompl_ddp ${TORCH_LIBRARIES})
-  target_compile_definitions(ddp PRIVATE OMPL_DDP_HAVE_TORCH=1
-                             OMPL_DDP_PLOT_STUDIES_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_studies.py")
+  target_compile_definitions(ddp PRIVATE OMPL_DDP_HAVE_TORCH=1)
 endif()
 if(OMPL_DDP_WITH_TORCH AND OMPL_DDP_WITH_SIM)
   target_sources(ddp PRIVATE cmd_run.cpp)
   target_link_libraries(ddp PRIVATE ompl_ddp_run)
-  target_compile_definitions(ddp PRIVATE OMPL_DDP_HAVE_RUN=1
-                             OMPL_DDP_PLOT_RUNS_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_runs.py")
+  target_compile_definitions(ddp PRIVATE OMPL_DDP_HAVE_RUN=1)
 endif()
 ompl_ddp_warnings(ddp)
 # The README's commands call build/ddp whatever the generator.

@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "ompl_ddp/bench/report.h"
+#include "ompl_ddp/util/package_data.h"
 #include "ompl_ddp/util/parse.h"
 #include "ompl_ddp/util/progress.h"
 #include "ompl_ddp/util/shell.h"
@@ -45,7 +46,7 @@ void addStudyCommands(CLI::App& app) {
   struct Options {
     bench::ReportOptions report;
     std::string python{"/usr/bin/python3"};
-    std::string plot_script{OMPL_DDP_PLOT_STUDIES_SCRIPT};
+    std::string plot_script{util::packageDataFile("plot_studies.py")};
     bool no_figures{false};
     bool quiet{false};
     SamplerFlags flags;

@@ -19,6 +19,7 @@
 #include "ompl_ddp/sim/execution_io.h"
 #include "ompl_ddp/sim/frames.h"
 #include "ompl_ddp/sim/simulator.h"
+#include "ompl_ddp/util/package_data.h"
 #include "ompl_ddp/util/shell.h"
 #include "ompl_ddp/util/statistics.h"
 #include "sampler_flags.h"
@@ -199,7 +200,7 @@ void addExperiment(CLI::App& app) {
     std::string frame_planners{"cfg-dense+cg,RRTConnect"};
     std::string out{"docs"};
     std::string python{"/usr/bin/python3"};
-    std::string plot_script{OMPL_DDP_PLOT_RUNS_SCRIPT};
+    std::string plot_script{util::packageDataFile("plot_runs.py")};
     bool no_figures{false};
     bool quiet{false};
     LoopFlags loop;
