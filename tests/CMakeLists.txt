@@ -37,7 +37,7 @@ endfunction()
 
 ompl_ddp_test(test_geometry SOURCES geometry/test_pose.cpp geometry/test_path.cpp LIBS ompl_ddp_geometry LABELS core)
 ompl_ddp_test(test_scene SOURCES scene/test_scene.cpp scene/test_world.cpp scene/test_reward.cpp scene/test_shortest_path.cpp
-              scene/test_obstacle_files.cpp LIBS ompl_ddp_scene ${OCTOMAP_LIBRARIES} LABELS core)
+              scene/test_obstacle_files.cpp scene/test_distance_grid.cpp scene/test_random_scenes.cpp LIBS ompl_ddp_scene ${OCTOMAP_LIBRARIES} LABELS core)
 ompl_ddp_test(test_util SOURCES util/test_util.cpp util/test_package_data.cpp LIBS ompl_ddp_util LABELS core)
 ompl_ddp_test(test_data SOURCES data/test_npz.cpp data/test_dataset.cpp LIBS ompl_ddp_data LABELS core)
 ompl_ddp_test(test_cli_core SOURCES cli/test_cli_generate.cpp LIBS ompl_ddp_core LABELS core)

@@ -2,14 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "ompl_ddp/data/npz.h"
 #include "ompl_ddp/geometry/random.h"
 #include "ompl_ddp/scene/reward.h"
+#include "ompl_ddp/scene/scene_json.h"
 #include "ompl_ddp/scene/world.h"
 #include "ompl_ddp/util/atomic_file.h"
+#include "ompl_ddp/util/hash.h"
 #include "ompl_ddp/util/progress.h"
 
 namespace ompl_ddp::data {
@@ -21,13 +24,16 @@ geometry::Pose Dataset::pose(std::int64_t path, int state) const {
   return geometry::fromVector(d);
 }
 
-Dataset generateDataset(const scene::Scene& scene, const GenerateOptions& options) {
+namespace {
+
+void checkOptions(const GenerateOptions& options) {
   if (options.paths <= 0) throw std::invalid_argument("--paths must be positive, got " + std::to_string(options.paths));
   if (options.length < 1 || options.length > 4096) {
     throw std::invalid_argument("--length must be in [1, 4096], got " + std::to_string(options.length));
   }
-  const scene::CollisionWorld world(scene);
-  geometry::Random rng(options.seed);
+}
+
+Dataset emptyDataset(const scene::Scene& scene, const GenerateOptions& options) {
   Dataset ds;
   ds.meta.scene_name = scene.name;
   ds.meta.scene_hash = scene.geometryHash();
@@ -38,33 +44,80 @@ Dataset generateDataset(const scene::Scene& scene, const GenerateOptions& option
   ds.meta.end_effector_radius = scene.end_effector_radius;
   ds.meta.workspace_min = scene.workspace_min;
   ds.meta.workspace_max = scene.workspace_max;
+  ds.meta.obstacles = static_cast<int>(scene.obstacles.size());
   ds.paths = options.paths;
-  const int states = options.length + 1;
-  ds.poses.resize(static_cast<std::size_t>(options.paths * states * kStateDim));
-  ds.dense_reward.resize(static_cast<std::size_t>(options.paths * states));
+  const std::size_t states = static_cast<std::size_t>(options.length + 1);
+  ds.poses.resize(static_cast<std::size_t>(options.paths) * states * kStateDim);
+  ds.dense_reward.resize(static_cast<std::size_t>(options.paths) * states);
   ds.sparse_reward.resize(ds.dense_reward.size());
   ds.dense_return.resize(static_cast<std::size_t>(options.paths));
   ds.sparse_return.resize(ds.dense_return.size());
+  return ds;
+}
 
+// Path n: a straight line between two poses drawn uniformly in the workspace, each state
+// labelled by the world.
+void drawPath(Dataset& ds, std::int64_t n, const scene::CollisionWorld& world, geometry::Random& rng) {
+  const scene::Scene& scene = world.scene();
+  const int states = ds.states();
+  std::vector<double> dense(static_cast<std::size_t>(states)), sparse(static_cast<std::size_t>(states));
+  const geometry::Pose a(rng.uniformIn(scene.workspace_min, scene.workspace_max), rng.rotation());
+  const geometry::Pose b(rng.uniformIn(scene.workspace_min, scene.workspace_max), rng.rotation());
+  for (int t = 0; t < states; ++t) {
+    const geometry::Pose p = geometry::interpolate(a, b, static_cast<double>(t) / ds.meta.length);
+    const geometry::Vector7 v = geometry::toVector(p);
+    float* out = ds.poses.data() + (n * states + t) * kStateDim;
+    for (int i = 0; i < kStateDim; ++i) out[i] = static_cast<float>(v[i]);
+    const double d = world.signedClearance(p.position);
+    dense[static_cast<std::size_t>(t)] = scene::denseReward(d);
+    sparse[static_cast<std::size_t>(t)] = scene::sparseReward(d);
+    ds.dense_reward[static_cast<std::size_t>(n * states + t)] = static_cast<float>(dense[static_cast<std::size_t>(t)]);
+    ds.sparse_reward[static_cast<std::size_t>(n * states + t)] = static_cast<float>(sparse[static_cast<std::size_t>(t)]);
+  }
+  ds.dense_return[static_cast<std::size_t>(n)] = static_cast<float>(scene::discountedReturn(dense));
+  ds.sparse_return[static_cast<std::size_t>(n)] = static_cast<float>(scene::discountedReturn(sparse));
+}
+
+}  // namespace
+
+Dataset generateDataset(const scene::Scene& scene, const GenerateOptions& options) {
+  checkOptions(options);
+  const scene::CollisionWorld world(scene);
+  geometry::Random rng(options.seed);
+  Dataset ds = emptyDataset(scene, options);
   util::ProgressBar bar("generate", options.paths, "paths", options.progress);
-  std::vector<double> dense(static_cast<std::size_t>(states));
-  std::vector<double> sparse(static_cast<std::size_t>(states));
   for (std::int64_t n = 0; n < options.paths; ++n) {
-    const geometry::Pose a(rng.uniformIn(scene.workspace_min, scene.workspace_max), rng.rotation());
-    const geometry::Pose b(rng.uniformIn(scene.workspace_min, scene.workspace_max), rng.rotation());
-    for (int t = 0; t < states; ++t) {
-      const geometry::Pose p = geometry::interpolate(a, b, static_cast<double>(t) / options.length);
-      const geometry::Vector7 v = geometry::toVector(p);
-      float* out = ds.poses.data() + (n * states + t) * kStateDim;
-      for (int i = 0; i < kStateDim; ++i) out[i] = static_cast<float>(v[i]);
-      const double d = world.signedClearance(p.position);
-      dense[static_cast<std::size_t>(t)] = scene::denseReward(d);
-      sparse[static_cast<std::size_t>(t)] = scene::sparseReward(d);
-      ds.dense_reward[static_cast<std::size_t>(n * states + t)] = static_cast<float>(dense[static_cast<std::size_t>(t)]);
-      ds.sparse_reward[static_cast<std::size_t>(n * states + t)] = static_cast<float>(sparse[static_cast<std::size_t>(t)]);
+    drawPath(ds, n, world, rng);
+    if ((n & 255) == 0) bar.update(n);
+  }
+  bar.finish();
+  return ds;
+}
+
+Dataset generateDataset(const std::vector<scene::Scene>& scenes, const std::string& set_name, const GenerateOptions& options) {
+  checkOptions(options);
+  if (scenes.empty()) throw std::invalid_argument("generateDataset: no scenes");
+  std::vector<std::unique_ptr<scene::CollisionWorld>> worlds;
+  std::string hashes;
+  for (const auto& s : scenes) {
+    if (s.workspace_min != scenes.front().workspace_min || s.workspace_max != scenes.front().workspace_max) {
+      throw std::invalid_argument("generateDataset: scene '" + s.name + "' has another workspace than '" + scenes.front().name + "'");
     }
-    ds.dense_return[static_cast<std::size_t>(n)] = static_cast<float>(scene::discountedReturn(dense));
-    ds.sparse_return[static_cast<std::size_t>(n)] = static_cast<float>(scene::discountedReturn(sparse));
+    worlds.push_back(std::make_unique<scene::CollisionWorld>(s));
+    hashes += scene::formatHash(s.geometryHash());
+  }
+  geometry::Random rng(options.seed);
+  Dataset ds = emptyDataset(scenes.front(), options);
+  ds.meta.scene_name = set_name;
+  ds.meta.scene_hash = util::fnv1a(hashes);
+  ds.meta.obstacles = -1;
+  ds.scenes = scenes;
+  ds.scene_index.resize(static_cast<std::size_t>(options.paths));
+  util::ProgressBar bar("generate", options.paths, "paths", options.progress);
+  for (std::int64_t n = 0; n < options.paths; ++n) {
+    const std::size_t k = static_cast<std::size_t>(n) % scenes.size();
+    ds.scene_index[static_cast<std::size_t>(n)] = static_cast<float>(k);
+    drawPath(ds, n, *worlds[k], rng);
     if ((n & 255) == 0) bar.update(n);
   }
   bar.finish();
@@ -73,9 +126,9 @@ Dataset generateDataset(const scene::Scene& scene, const GenerateOptions& option
 
 namespace {
 
-nlohmann::json metaToJson(const DatasetMeta& m) {
+nlohmann::json metaToJson(const DatasetMeta& m, bool many_scenes) {
   return {{"format", "ompl_ddp straight-line data set"},
-          {"format_version", m.format_version},
+          {"format_version", many_scenes ? 2 : 1},
           {"scene", m.scene_name},
           {"scene_hash", scene::formatHash(m.scene_hash)},
           {"seed", m.seed},
@@ -85,7 +138,8 @@ nlohmann::json metaToJson(const DatasetMeta& m) {
           {"end_effector_radius", m.end_effector_radius},
           {"workspace_min", {m.workspace_min.x(), m.workspace_min.y(), m.workspace_min.z()}},
           {"workspace_max", {m.workspace_max.x(), m.workspace_max.y(), m.workspace_max.z()}},
-          {"state_layout", {"x", "y", "z", "qx", "qy", "qz", "qw"}}};
+          {"state_layout", {"x", "y", "z", "qx", "qy", "qz", "qw"}},
+          {"obstacles", m.obstacles}};
 }
 
 DatasetMeta metaFromJson(const std::string& text, const std::string& path) {
@@ -94,9 +148,9 @@ DatasetMeta metaFromJson(const std::string& text, const std::string& path) {
     const auto j = nlohmann::json::parse(text);
     if (j.value("format", "") != "ompl_ddp straight-line data set") throw FormatError(path + ": meta.json: not an ompl_ddp data set");
     m.format_version = j.at("format_version").get<int>();
-    if (m.format_version != kDatasetFormatVersion) {
+    if (m.format_version < 1 || m.format_version > kDatasetFormatVersion) {
       throw FormatError(path + ": meta.json: format_version " + std::to_string(m.format_version) +
-                        " is not supported (this build reads version " + std::to_string(kDatasetFormatVersion) + ")");
+                        " is not supported (this build reads versions 1 to " + std::to_string(kDatasetFormatVersion) + ")");
     }
     m.scene_name = j.at("scene").get<std::string>();
     m.scene_hash = std::stoull(j.at("scene_hash").get<std::string>(), nullptr, 16);
@@ -110,6 +164,7 @@ DatasetMeta metaFromJson(const std::string& text, const std::string& path) {
     if (lo.size() != 3 || hi.size() != 3) throw FormatError(path + ": meta.json: workspace bounds need 3 numbers");
     m.workspace_min = {lo[0], lo[1], lo[2]};
     m.workspace_max = {hi[0], hi[1], hi[2]};
+    m.obstacles = j.value("obstacles", -1);
     const auto layout = j.at("state_layout").get<std::vector<std::string>>();
     if (layout != std::vector<std::string>{"x", "y", "z", "qx", "qy", "qz", "qw"}) {
       throw FormatError(path + ": meta.json: state_layout is not [x, y, z, qx, qy, qz, qw]");
@@ -129,12 +184,18 @@ DatasetMeta metaFromJson(const std::string& text, const std::string& path) {
 void writeDataset(const Dataset& ds, const std::string& path) {
   const std::int64_t s = ds.states();
   NpzMembers members;
-  members["meta.json"] = metaToJson(ds.meta).dump(2);
+  members["meta.json"] = metaToJson(ds.meta, !ds.scenes.empty()).dump(2);
   members["poses.npy"] = encodeNpy(makeArray(ds.poses, {ds.paths, s, kStateDim}));
   members["dense_reward.npy"] = encodeNpy(makeArray(ds.dense_reward, {ds.paths, s}));
   members["sparse_reward.npy"] = encodeNpy(makeArray(ds.sparse_reward, {ds.paths, s}));
   members["dense_return.npy"] = encodeNpy(makeArray(ds.dense_return, {ds.paths}));
   members["sparse_return.npy"] = encodeNpy(makeArray(ds.sparse_return, {ds.paths}));
+  if (!ds.scenes.empty()) {
+    nlohmann::json scenes = nlohmann::json::array();
+    for (const auto& s : ds.scenes) scenes.push_back(scene::sceneJson(s));
+    members["scenes.json"] = scenes.dump();
+    members["scene_index.npy"] = encodeNpy(makeArray(ds.scene_index, {ds.paths}));
+  }
   util::writeFileAtomically(path, encodeNpz(members));
 }
 
@@ -147,6 +208,33 @@ Dataset readDataset(const std::string& path) {
   }
   return parseDataset(bytes, path);
 }
+
+namespace {
+
+// The scenes of a version-2 set and each path's scene: whole numbers indexing them.
+void readScenes(Dataset& ds, const NpzMembers&, const std::string& path, const std::string& scenes_json, const std::string& index_npy) {
+  try {
+    const nlohmann::json scenes = nlohmann::json::parse(scenes_json);
+    if (!scenes.is_array() || scenes.empty()) throw FormatError(path + ": scenes.json: expected a non-empty list of scenes");
+    for (const auto& s : scenes) ds.scenes.push_back(scene::sceneFromJson(s));
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(path + ": scenes.json: " + e.what());
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const FormatError*>(&e) != nullptr) throw;
+    throw FormatError(path + ": scenes.json: " + e.what());
+  }
+  const auto a = decodeNpy(index_npy, path + ": scene_index.npy");
+  if (a.shape != std::vector<std::int64_t>{ds.paths}) throw FormatError(path + ": scene_index.npy: shape does not match poses.npy");
+  ds.scene_index = toFloats(a, path + ": scene_index.npy");
+  for (float k : ds.scene_index) {
+    if (!(k >= 0) || k >= static_cast<float>(ds.scenes.size()) || k != std::floor(k)) {
+      throw FormatError(path + ": scene_index.npy: " + std::to_string(k) + " is not the index of one of the " +
+                        std::to_string(ds.scenes.size()) + " scenes");
+    }
+  }
+}
+
+}  // namespace
 
 Dataset parseDataset(const std::string& bytes, const std::string& path) {
   const NpzMembers members = decodeNpz(bytes, path);
@@ -172,6 +260,7 @@ Dataset parseDataset(const std::string& bytes, const std::string& path) {
   ds.sparse_reward = load("sparse_reward.npy", {ds.paths, ds.states()});
   ds.dense_return = load("dense_return.npy", {ds.paths});
   ds.sparse_return = load("sparse_return.npy", {ds.paths});
+  if (ds.meta.format_version == 2) readScenes(ds, members, path, member("scenes.json"), member("scene_index.npy"));
   for (float v : ds.poses) {
     if (!std::isfinite(v)) throw FormatError(path + ": poses.npy: holds a NaN or infinite value");
   }

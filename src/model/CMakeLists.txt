@@ -9,6 +9,7 @@ ompl_ddp_library(ompl_ddp_model
   model_json.cpp
   network.cpp
   normalizer.cpp
+  scene_features.cpp
   schedule.cpp
   trainer.cpp
   training_data.cpp

@@ -11,6 +11,7 @@
 
 #include "ompl_ddp/model/model_json.h"
 #include "ompl_ddp/util/atomic_file.h"
+#include "ompl_ddp/util/format.h"
 #include "torch_model.h"
 
 namespace ompl_ddp::model {
@@ -213,6 +214,21 @@ std::shared_ptr<const DiffusionModel> DiffusionModel::load(const std::string& pa
 }
 
 void DiffusionModel::checkScene(const scene::Scene& scene) const {
+  if (info_.scene.scope == ModelScope::Workspace) {
+    // The training workspace is the box the normaliser maps to [-1, 1].
+    const Eigen::Vector3d lo = info_.normalizer.offset.head<3>() - info_.normalizer.scale.head<3>();
+    const Eigen::Vector3d hi = info_.normalizer.offset.head<3>() + info_.normalizer.scale.head<3>();
+    constexpr double kTolerance = 1e-9;
+    if ((scene.workspace_min.array() < lo.array() - kTolerance).any() || (scene.workspace_max.array() > hi.array() + kTolerance).any()) {
+      const auto box = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+        return util::format("x [%g, %g], y [%g, %g], z [%g, %g]", a.x(), b.x(), a.y(), b.y(), a.z(), b.z());
+      };
+      throw CheckpointError(path_ + ": plans in scenes inside the workspace it was trained on (" + box(lo, hi) + "); scene '" +
+                            scene.name + "' from " + scene.source + " has the workspace " +
+                            box(scene.workspace_min, scene.workspace_max));
+    }
+    return;
+  }
   if (scene.geometryHash() != info_.scene.geometry_hash) {
     throw CheckpointError(path_ + ": trained for scene '" + info_.scene.name + "' (geometry " +
                           scene::formatHash(info_.scene.geometry_hash) + "), not for scene '" + scene.name + "' (geometry " +

@@ -1,4 +1,5 @@
 #include "ompl_ddp/model/config.h"
+#include "ompl_ddp/model/model.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -18,6 +19,8 @@ constexpr Named<Architecture> kArchitectures[] = {{Architecture::TemporalUnet, "
 constexpr Named<Prediction> kPredictions[] = {{Prediction::Noise, "eps"}, {Prediction::Data, "x0"}, {Prediction::Velocity, "v"}};
 constexpr Named<LossWeighting> kWeightings[] = {{LossWeighting::Uniform, "uniform"}, {LossWeighting::MinSnr, "min-snr"}};
 constexpr Named<OrientationMode> kOrientations[] = {{OrientationMode::Model, "model"}, {OrientationMode::Progress, "progress"}};
+constexpr Named<SceneInput> kSceneInputs[] = {{SceneInput::None, "none"}, {SceneInput::Distance, "distance"}};
+constexpr Named<ModelScope> kScopes[] = {{ModelScope::Scene, "scene"}, {ModelScope::Workspace, "workspace"}};
 
 template <typename E, std::size_t N>
 const char* nameOf(const Named<E> (&table)[N], E value) {
@@ -47,6 +50,10 @@ Architecture architectureFromString(const std::string& n) { return valueOf(kArch
 Prediction predictionFromString(const std::string& n) { return valueOf(kPredictions, n, "prediction"); }
 LossWeighting lossWeightingFromString(const std::string& n) { return valueOf(kWeightings, n, "loss weighting"); }
 OrientationMode orientationModeFromString(const std::string& n) { return valueOf(kOrientations, n, "orientation mode"); }
+const char* toString(ModelScope s) { return nameOf(kScopes, s); }
+const char* toString(SceneInput s) { return nameOf(kSceneInputs, s); }
+SceneInput sceneInputFromString(const std::string& n) { return valueOf(kSceneInputs, n, "scene input"); }
+ModelScope modelScopeFromString(const std::string& n) { return valueOf(kScopes, n, "model scope"); }
 
 void NetworkConfig::validate() const {
   const auto bad = [](const std::string& what) { throw std::invalid_argument("network " + what); };
@@ -62,6 +69,14 @@ void NetworkConfig::validate() const {
   if (kernel < 1 || kernel > 31 || kernel % 2 == 0) bad("kernel must be odd, in [1, 31], got " + std::to_string(kernel));
   if (dim_mults.empty() || dim_mults.size() > 6) bad("dim_mults must have 1 to 6 levels, got " + std::to_string(dim_mults.size()));
   for (int m : dim_mults) in("dim_mults entry", m, 1, 64);
+  if (scene_input != SceneInput::None) {
+    if (!(scene_resolution >= 0.002 && scene_resolution <= 0.1)) {
+      bad("scene_resolution must be in [0.002, 0.1] m, got " + std::to_string(scene_resolution));
+    }
+    if (!(scene_distance_scale > 0 && scene_distance_scale <= 1)) {
+      bad("scene_distance_scale must be in (0, 1] m, got " + std::to_string(scene_distance_scale));
+    }
+  }
   double estimate = 0;  // parameters, roughly: the convolutions' weights
   if (architecture == Architecture::EqNet) {
     estimate = 2.0 * kernel * base_dim * static_cast<double>(base_dim) * (blocks + 1);

@@ -16,8 +16,11 @@ void from_json(const nlohmann::json& j, LossWeighting& value) { value = lossWeig
 void to_json(nlohmann::json& j, OrientationMode value) { j = toString(value); }
 void from_json(const nlohmann::json& j, OrientationMode& value) { value = orientationModeFromString(j.get<std::string>()); }
 
+void to_json(nlohmann::json& j, SceneInput value) { j = toString(value); }
+void from_json(const nlohmann::json& j, SceneInput& value) { value = sceneInputFromString(j.get<std::string>()); }
+
 void to_json(nlohmann::json& j, const TrainedScene& value) {
-  j = {{"name", value.name}, {"geometry_hash", scene::formatHash(value.geometry_hash)}};
+  j = {{"name", value.name}, {"geometry_hash", scene::formatHash(value.geometry_hash)}, {"scope", toString(value.scope)}};
 }
 
 void from_json(const nlohmann::json& j, TrainedScene& value) {
@@ -26,6 +29,7 @@ void from_json(const nlohmann::json& j, TrainedScene& value) {
   std::size_t used = 0;
   value.geometry_hash = std::stoull(hash, &used, 16);
   if (used != hash.size()) throw std::invalid_argument("geometry_hash \"" + hash + "\" is not a hexadecimal number");
+  value.scope = modelScopeFromString(j.value("scope", "scene"));  // absent before the key: one scene
 }
 
 std::vector<std::string> differencesFromRecipe(const ModelInfo& info) {

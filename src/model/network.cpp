@@ -1,6 +1,8 @@
 #include "network.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace ompl_ddp::model {
 
@@ -69,7 +71,7 @@ TemporalUnetImpl::TemporalUnetImpl(const NetworkConfig& cfg) : config(cfg), dim(
   cond_mlp = register_module("cond_mlp", torch::nn::Sequential(torch::nn::Linear(1, dim), Mish(),
                                                                  torch::nn::Linear(dim, 4 * dim), Mish(),
                                                                  torch::nn::Linear(4 * dim, dim)));
-  std::vector<int> dims{cfg.state_dim + (cfg.mask_channel ? 1 : 0)};
+  std::vector<int> dims{cfg.state_dim + (cfg.mask_channel ? 1 : 0) + cfg.sceneChannels()};
   for (int m : cfg.dim_mults) dims.push_back(dim * m);
   const std::size_t levels = cfg.dim_mults.size();
   for (std::size_t i = 0; i < levels; ++i) {
@@ -97,12 +99,22 @@ TemporalUnetImpl::TemporalUnetImpl(const NetworkConfig& cfg) : config(cfg), dim(
   final_conv = register_module("final_conv", torch::nn::Conv1d(torch::nn::Conv1dOptions(dim, cfg.state_dim, 1)));
 }
 
+torch::Tensor networkInput(const NetworkConfig& config, const torch::Tensor& x, const torch::Tensor& mask, const torch::Tensor& scene) {
+  if (config.sceneChannels() > 0) {
+    if (!scene.defined() || scene.size(1) != config.sceneChannels()) {
+      throw std::invalid_argument("the network needs " + std::to_string(config.sceneChannels()) + " scene channels");
+    }
+    return config.mask_channel ? torch::cat({x, mask, scene}, 1) : torch::cat({x, scene}, 1);
+  }
+  return config.mask_channel ? torch::cat({x, mask}, 1) : x;
+}
+
 torch::Tensor TemporalUnetImpl::forward(const torch::Tensor& x_in, const torch::Tensor& mask, const torch::Tensor& k,
-                                        const torch::Tensor& cond, const torch::Tensor& keep) {
+                                        const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene) {
   const int64_t length = x_in.size(2);
   const int64_t multiple = config.lengthMultiple();
   const int64_t padded = (length + multiple - 1) / multiple * multiple;
-  torch::Tensor x = config.mask_channel ? torch::cat({x_in, mask}, 1) : x_in;
+  torch::Tensor x = networkInput(config, x_in, mask, scene);
   if (padded != length) x = F::pad(x, F::PadFuncOptions({0, padded - length}).mode(torch::kReplicate));
 
   const torch::Tensor embedding = torch::cat({time_mlp->forward(k), cond_mlp->forward(cond) * keep}, 1);
@@ -164,7 +176,7 @@ EqNetImpl::EqNetImpl(const NetworkConfig& cfg) : config(cfg) {
   cond_mlp = register_module("cond_mlp", torch::nn::Sequential(torch::nn::Linear(1, dim), Mish(),
                                                                  torch::nn::Linear(dim, 4 * dim), Mish(),
                                                                  torch::nn::Linear(4 * dim, dim)));
-  const int in = cfg.state_dim + (cfg.mask_channel ? 1 : 0);
+  const int in = cfg.state_dim + (cfg.mask_channel ? 1 : 0) + cfg.sceneChannels();
   for (int i = 0; i <= cfg.blocks; ++i) {
     blocks.push_back(register_module("block" + std::to_string(i), LocalBlock(i == 0 ? in : dim, dim, 2 * dim, cfg.kernel)));
   }
@@ -172,11 +184,21 @@ EqNetImpl::EqNetImpl(const NetworkConfig& cfg) : config(cfg) {
 }
 
 torch::Tensor EqNetImpl::forward(const torch::Tensor& x_in, const torch::Tensor& mask, const torch::Tensor& k,
-                                 const torch::Tensor& cond, const torch::Tensor& keep) {
-  torch::Tensor x = config.mask_channel ? torch::cat({x_in, mask}, 1) : x_in;
+                                 const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene) {
+  torch::Tensor x = networkInput(config, x_in, mask, scene);
   const torch::Tensor embedding = torch::cat({time_mlp->forward(k), cond_mlp->forward(cond) * keep}, 1);
   for (auto& block : blocks) x = block->forward(x, embedding);
   return final_conv(x);
+}
+
+torch::Tensor predictedClean(Prediction kind, const torch::Tensor& x, const torch::Tensor& prediction, const torch::Tensor& sqrt_ab,
+                             const torch::Tensor& sqrt_1mab) {
+  switch (kind) {
+    case Prediction::Noise: return (x - sqrt_1mab * prediction) / sqrt_ab;
+    case Prediction::Velocity: return sqrt_ab * x - sqrt_1mab * prediction;
+    case Prediction::Data: break;
+  }
+  return prediction.clone();
 }
 
 Denoiser makeDenoiser(const NetworkConfig& config) {

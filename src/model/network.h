@@ -24,14 +24,24 @@ TORCH_MODULE(Conv1dBlock);
 
 /// The interface every denoiser has. x: (B, state_dim, L) noisy paths; mask: (B, 1, L)
 /// known-state mask (ignored without a mask channel); k: (B) int64 diffusion steps; cond: (B, 1)
-/// scaled returns; keep: (B, 1) 1 to use the condition, 0 to drop it (its embedding is zeroed).
-/// Returns the prediction (B, state_dim, L) of TrainConfig::prediction.
+/// scaled returns; keep: (B, 1) 1 to use the condition, 0 to drop it (its embedding is zeroed);
+/// scene: (B, sceneChannels(), L) the scene features (model/scene_features.h), undefined for a
+/// network without scene input. Returns the prediction (B, state_dim, L) of TrainConfig::prediction.
 struct DenoiserImpl : torch::nn::Module {
   ~DenoiserImpl() override = default;
   virtual torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& mask, const torch::Tensor& k,
-                                const torch::Tensor& cond, const torch::Tensor& keep) = 0;
+                                const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene) = 0;
 };
+
+/// The network's input channels: the states, the mask channel and the scene's.
+torch::Tensor networkInput(const NetworkConfig& config, const torch::Tensor& x, const torch::Tensor& mask, const torch::Tensor& scene);
 using Denoiser = std::shared_ptr<DenoiserImpl>;
+
+/// x̂_0 from the network's prediction at the noise level of x (sqrt(ab) and sqrt(1 - ab), each a
+/// number or a tensor that broadcasts against x): from eps (x - sqrt(1 - ab) eps) / sqrt(ab),
+/// from v sqrt(ab) x - sqrt(1 - ab) v, x0 as it is.
+torch::Tensor predictedClean(Prediction kind, const torch::Tensor& x, const torch::Tensor& prediction, const torch::Tensor& sqrt_ab,
+                             const torch::Tensor& sqrt_1mab);
 
 /// The network of `config.architecture`.
 Denoiser makeDenoiser(const NetworkConfig& config);
@@ -48,7 +58,7 @@ TORCH_MODULE(ResidualBlock);
 struct TemporalUnetImpl : DenoiserImpl {
   explicit TemporalUnetImpl(const NetworkConfig& config);
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& mask, const torch::Tensor& k,
-                        const torch::Tensor& cond, const torch::Tensor& keep) override;
+                        const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene) override;
 
   NetworkConfig config;
   int dim;
@@ -86,7 +96,7 @@ TORCH_MODULE(LocalBlock);
 struct EqNetImpl : DenoiserImpl {
   explicit EqNetImpl(const NetworkConfig& config);
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& mask, const torch::Tensor& k,
-                        const torch::Tensor& cond, const torch::Tensor& keep) override;
+                        const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene) override;
 
   NetworkConfig config;
   torch::nn::Sequential time_mlp{nullptr};

@@ -15,6 +15,7 @@
 #include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/progress.h"
 #include "torch_model.h"
+#include "scene_features.h"
 #include "training_data.h"
 
 namespace ompl_ddp::model {
@@ -100,7 +101,11 @@ ModelInfo baseInfo(const TrainOptions& o, const data::Dataset& ds) {
   info.reward = o.reward;
   info.return_scale = scene::returnScale(ds.states(), ds.meta.gamma);
   info.train_length = ds.meta.length;
-  info.scene = {ds.meta.scene_name, ds.meta.scene_hash};
+  // A scene without obstacles teaches no scene: such a model is a prior for any scene of the
+  // workspace (cost guidance brings the scene in).
+  // So does a set of many scenes: that model plans in new ones.
+  const bool any_scene = ds.meta.obstacles == 0 || !ds.scenes.empty();
+  info.scene = {ds.meta.scene_name, ds.meta.scene_hash, any_scene ? ModelScope::Workspace : ModelScope::Scene};
   info.data_file = std::filesystem::path(o.data).filename().string();
   info.command = o.command;
   return info;
@@ -261,9 +266,28 @@ NoiseLevels noiseLevels(const TrainConfig& c) {
   return l;
 }
 
+// The scene features of a batch (self-conditioning, Chen et al. 2022): a first pass without
+// features, whose estimate of the clean paths the features are then read at, for the paths
+// drawn to use one; zeros for the others, as the sampler's first step has no estimate.
+torch::Tensor batchSceneFeatures(Run& run, const TrainingData& td, const TrainingBatch& b, const torch::Tensor& xk,
+                                 const torch::Tensor& mask, const torch::Tensor& a, const torch::Tensor& s, const torch::Device& device) {
+  const std::int64_t B = b.x0.size(0), L = b.x0.size(2);
+  const torch::Tensor none = torch::zeros({B, run.info.network.sceneChannels(), L});
+  torch::Tensor estimate;
+  {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor out = run.net->forward(xk.to(device), mask.to(device), b.level.to(device), b.condition.to(device),
+                                               b.keep_condition.to(device), none.to(device));
+    estimate = predictedClean(run.info.train.prediction, xk, out.to(torch::kCPU), a, s).clamp(-1.0, 1.0);
+    estimate = torch::where(b.known, b.x0, estimate);
+  }
+  return sceneFeatures(td.grids.index_select(0, b.scene), estimate, b.use_estimate, run.info.network.scene_distance_scale);
+}
+
 // The batch noised to its levels (the forward process; known states stay clean), the network's
 // prediction and its weighted squared error over the free states.
-torch::Tensor diffusionLoss(Run& run, const TrainingBatch& b, const NoiseLevels& levels, const torch::Device& device) {
+torch::Tensor diffusionLoss(Run& run, const TrainingData& td, const TrainingBatch& b, const NoiseLevels& levels,
+                            const torch::Device& device) {
   const std::int64_t B = b.x0.size(0);
   const torch::Tensor a = levels.sqrt_ab.index_select(0, b.level).view({B, 1, 1});
   const torch::Tensor s = levels.sqrt_1mab.index_select(0, b.level).view({B, 1, 1});
@@ -271,8 +295,9 @@ torch::Tensor diffusionLoss(Run& run, const TrainingBatch& b, const NoiseLevels&
   const torch::Tensor xk = torch::where(b.known, b.x0, a * b.x0 + s * b.noise);
   const Prediction prediction = run.info.train.prediction;
   const torch::Tensor target = prediction == Prediction::Noise ? b.noise : prediction == Prediction::Data ? b.x0 : a * b.noise - s * b.x0;
+  const torch::Tensor scene = td.grids.defined() ? batchSceneFeatures(run, td, b, xk, mask, a, s, device).to(device) : torch::Tensor();
   const torch::Tensor out = run.net->forward(xk.to(device), mask.to(device), b.level.to(device), b.condition.to(device),
-                                             b.keep_condition.to(device));
+                                             b.keep_condition.to(device), scene);
   const torch::Tensor free = 1.0 - mask;
   const torch::Tensor w = levels.weight.index_select(0, b.level).view({B, 1, 1}).to(device);
   const torch::Tensor err = (out - target.to(device)).square() * free.to(device) * w;
@@ -319,8 +344,9 @@ TrainReport train(const TrainOptions& o) {
   run.info.parameters = parameterCount(*run.net);
   run.net->train();
   // After a resume: the saved run's state channels and reward labels, not the command line's.
-  const TrainingData td = prepareTrainingData(ds, run.info.normalizer, o.reward, run.info.return_scale,
-                                              run.info.network.state_dim, run.info.train.sparse_margin);
+  TrainingData td = prepareTrainingData(ds, run.info.normalizer, o.reward, run.info.return_scale, run.info.network.state_dim,
+                                        run.info.train.sparse_margin);
+  if (run.info.network.scene_input != SceneInput::None) attachSceneGrids(td, ds, run.info.network, run.info.normalizer);
   const NoiseLevels levels = noiseLevels(run.info.train);
 
   TrainReport report;
@@ -332,7 +358,7 @@ TrainReport train(const TrainOptions& o) {
   const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const auto loss_text = [&] { return util::format("loss %.4f", run.loss_mean); };
   while (run.step < o.steps) {
-    const torch::Tensor loss = diffusionLoss(run, drawBatch(td, run.info.train, run.gen), levels, device);
+    const torch::Tensor loss = diffusionLoss(run, td, drawBatch(td, run.info.train, run.gen), levels, device);
     optimiserStep(run, loss, o.steps);
     const double l = loss.item<double>();
     if (!std::isfinite(l)) throw std::runtime_error("training diverged at step " + std::to_string(run.step) + " (loss " + std::to_string(l) + ")");

@@ -2,6 +2,11 @@
 // normalised, with their rewards; each batch a draw of lines, noise levels and pauses.
 #include "training_data.h"
 
+#include <stdexcept>
+
+#include "ompl_ddp/scene/world.h"
+#include "scene_features.h"
+
 namespace ompl_ddp::model {
 
 TrainingData prepareTrainingData(const data::Dataset& ds, const Normalizer& norm, scene::RewardType reward, double scale,
@@ -25,7 +30,7 @@ TrainingData prepareTrainingData(const data::Dataset& ds, const Normalizer& norm
     rewards = torch::where(dense < threshold, torch::full_like(rewards, -1.0), torch::zeros_like(rewards));
   }
   torch::Tensor discounts = torch::pow(torch::full({1, L}, ds.meta.gamma, torch::kFloat64), torch::arange(L).view({1, L})).to(torch::kFloat32);
-  return {x, rewards, discounts, scale, reward == scene::RewardType::Dense};
+  return {x, rewards, discounts, scale, reward == scene::RewardType::Dense, {}, {}};
 }
 
 // Paths of the batch, some with a pause at one end or both. The line runs from state a (the
@@ -112,7 +117,27 @@ TrainingBatch drawBatch(const TrainingData& td, const TrainConfig& c, at::Genera
   }
   std::tie(batch.x0, batch.condition, batch.known) = pausedBatch(td, idx, use & (at_start | both), use & (~at_start | both), s, g,
                                                                  free_pause, free_pause_start, part_from, part_to);
+  if (td.scene_of.defined()) {
+    batch.scene = td.scene_of.index_select(0, idx);
+    // Self-conditioning: half the paths are trained with features read at the network's own
+    // estimate of them, half with none (the sampler's first step).
+    batch.use_estimate = (torch::rand({B, 1}, gen) < 0.5).to(torch::kFloat32);
+  }
   return batch;
+}
+
+void attachSceneGrids(TrainingData& td, const data::Dataset& ds, const NetworkConfig& network, const Normalizer& norm) {
+  if (ds.scenes.empty()) {
+    throw std::invalid_argument("scene input \"" + std::string(toString(network.scene_input)) + "\" needs a data set of many scenes " +
+                                "(ddp generate --scenes random:N); scene '" + ds.meta.scene_name + "' is one");
+  }
+  std::vector<torch::Tensor> grids;
+  for (const auto& s : ds.scenes) {
+    const scene::CollisionWorld world(s);
+    grids.push_back(sceneGridTensor(sceneGrid(world, network, norm)));
+  }
+  td.grids = torch::stack(grids);
+  td.scene_of = torch::from_blob(const_cast<float*>(ds.scene_index.data()), {ds.paths}, torch::kFloat32).to(torch::kLong);
 }
 
 }  // namespace ompl_ddp::model

@@ -18,6 +18,10 @@ struct TrainingData {
   torch::Tensor discounts;  // (1, L): gamma^t
   double return_scale;
   bool dense;
+  // SceneInput::Distance: every scene's grid (S, 4, Z, Y, X) (scene_features.h) and each
+  // path's scene (N) int64. Undefined otherwise.
+  torch::Tensor grids;
+  torch::Tensor scene_of;
 };
 
 /// Normalised paths (their first `state_dim` channels) and per-state rewards of the chosen reward
@@ -42,6 +46,11 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const Traini
                                                                   const torch::Tensor& part_from = {},
                                                                   const torch::Tensor& part_to = {});
 
+/// The grids of a data set's scenes over the normaliser's box, for a network with scene input.
+/// Throws std::invalid_argument when the data set holds no scenes (a set of one scene keeps
+/// only its name: generate it with --scenes).
+void attachSceneGrids(TrainingData& td, const data::Dataset& ds, const NetworkConfig& network, const Normalizer& norm);
+
 /// One training batch: the clean paths, their conditions and known states, and the draws of the
 /// forward process (noise level k and noise for each path, and whether its condition is kept).
 struct TrainingBatch {
@@ -51,6 +60,8 @@ struct TrainingBatch {
   torch::Tensor level;           // (B) long: k in [0, K)
   torch::Tensor noise;           // (B, D, L)
   torch::Tensor keep_condition;  // (B, 1) float: 0 where the condition is dropped
+  torch::Tensor scene;           // (B) int64, with scene input: each path's scene
+  torch::Tensor use_estimate;    // (B, 1) float, with scene input: 1 where the features are read at an estimate
 };
 
 /// A batch of `c.batch` paths drawn from `gen` with the pauses of TrainConfig (see pausedBatch).

@@ -149,6 +149,103 @@ std::vector<EvalRow> evaluateStrategies(const DiffusionSampler& sampler, const s
   return rows;
 }
 
+namespace {
+
+// Queries of a row with a reference length (those its length ratio is a mean over).
+int referenced(const EvalRow& row) {
+  int n = 0;
+  for (const auto& q : row.per_query) n += std::isfinite(q.shortest) && q.shortest > 0 ? 1 : 0;
+  return n;
+}
+
+// A mean over `count` items as a sum (0 for none: the mean is NaN then).
+double sumOf(double mean, int count) { return count > 0 ? mean * count : 0.0; }
+double meanOf(double sum, int count) { return count > 0 ? sum / count : std::nan(""); }
+
+}  // namespace
+
+std::vector<EvalRow> mergeEvalRows(const std::vector<std::vector<EvalRow>>& evaluations) {
+  if (evaluations.empty()) return {};
+  const std::size_t strategies = evaluations.front().size();
+  std::vector<EvalRow> out(strategies);
+  for (std::size_t r = 0; r < strategies; ++r) {
+    EvalRow& row = out[r];
+    row.strategy = evaluations.front()[r].strategy;
+    double clearance = 0, goal_gap = 0, model_goal = 0, model_start = 0, length = 0, any = 0, ratio = 0, equal = 0, extra = 0;
+    int ratio_n = 0;
+    std::vector<double> times;
+    for (const auto& rows : evaluations) {
+      if (rows.size() != strategies || rows[r].strategy != row.strategy) {
+        throw std::invalid_argument("mergeEvalRows: evaluations of other strategies");
+      }
+      const EvalRow& add = rows[r];
+      for (EvalQuery q : add.per_query) {
+        q.query += row.queries;
+        times.push_back(q.time_ms);
+        row.per_query.push_back(q);
+      }
+      row.queries += add.queries;
+      row.valid += add.valid;
+      clearance += sumOf(add.mean_min_clearance, add.queries);
+      goal_gap += sumOf(add.mean_goal_gap, add.queries);
+      row.max_goal_gap = std::max(row.max_goal_gap, add.max_goal_gap);
+      model_goal += sumOf(add.mean_model_goal_gap, add.queries);
+      model_start += sumOf(add.mean_model_start_gap, add.queries);
+      length += sumOf(add.mean_length, add.queries);
+      any += sumOf(add.mean_any_valid, add.queries);
+      const int refs = referenced(add);
+      ratio += sumOf(add.mean_length_ratio, refs);
+      ratio_n += refs;
+      equal += sumOf(add.mean_max_rotation_equal, add.equal_orientation_queries);
+      row.equal_orientation_queries += add.equal_orientation_queries;
+      extra += sumOf(add.mean_extra_rotation, add.varied_orientation_queries);
+      row.varied_orientation_queries += add.varied_orientation_queries;
+    }
+    const int q = std::max(1, row.queries);
+    row.valid_fraction = static_cast<double>(row.valid) / q;
+    row.mean_min_clearance = clearance / q;
+    row.mean_goal_gap = goal_gap / q;
+    row.mean_model_goal_gap = model_goal / q;
+    row.mean_model_start_gap = model_start / q;
+    row.mean_length = length / q;
+    row.mean_any_valid = any / q;
+    row.mean_length_ratio = meanOf(ratio, ratio_n);
+    row.mean_max_rotation_equal = meanOf(equal, row.equal_orientation_queries);
+    row.mean_extra_rotation = meanOf(extra, row.varied_orientation_queries);
+    std::sort(times.begin(), times.end());
+    row.median_time_ms = times.empty() ? 0 : times[times.size() / 2];
+  }
+  return out;
+}
+
+std::vector<SceneEvaluation> evaluateScenes(const std::vector<scene::Scene>& scenes, const std::string& model_dir,
+                                            const std::vector<Strategy>& strategies, const SamplerOptions& options, int count,
+                                            std::uint64_t query_seed, bool vary_orientation, bool progress, const std::string& device) {
+  std::vector<SceneEvaluation> out;
+  util::ProgressBar bar("eval", static_cast<std::int64_t>(scenes.size()), "scenes", progress && scenes.size() > 1);
+  for (const auto& s : scenes) {
+    bar.update(static_cast<std::int64_t>(out.size()), s.name);
+    SceneEvaluation e;
+    e.scene = s.name;
+    const auto world = std::make_shared<const scene::CollisionWorld>(s);
+    const DiffusionSampler sampler(world, ModelSet::loadDirectory(model_dir, s, device));
+    try {
+      e.queries = crossingQueries(*world, count, query_seed, vary_orientation);
+    } catch (const std::invalid_argument& error) {  // no obstacle
+      e.skipped = error.what();
+    } catch (const std::runtime_error& error) {  // no pair found
+      e.skipped = error.what();
+    }
+    if (e.skipped.empty()) {
+      e.reference_lengths = referenceLengths(*world, e.queries);
+      e.rows = evaluateStrategies(sampler, e.queries, strategies, options, progress && scenes.size() == 1, e.reference_lengths);
+    }
+    out.push_back(std::move(e));
+  }
+  bar.finish();
+  return out;
+}
+
 std::string formatEvalTable(const std::vector<EvalRow>& rows) {
   std::string out =
       "| strategy | valid | any of n valid | mean min clearance (m) | mean goal gap (m) | max goal gap (m) | model goal gap (m) "

@@ -34,7 +34,7 @@ torch::Tensor straightSegment(const Conditioning& c, int start_repeats, int goal
 torch::Tensor applyConditioning(const torch::Tensor& x, const Conditioning& c) { return torch::where(c.known, c.values, x); }
 
 torch::Tensor guidedPrediction(model::DenoiserImpl& net, const torch::Device& device, const torch::Tensor& x,
-                               const torch::Tensor& mask, int k, double condition, double w, bool cfg) {
+                               const torch::Tensor& mask, int k, double condition, double w, bool cfg, const torch::Tensor& scene) {
   const std::int64_t n = x.size(0);
   const std::int64_t L = x.size(2);
   const std::int64_t batch = cfg ? 2 * n : n;
@@ -43,7 +43,7 @@ torch::Tensor guidedPrediction(model::DenoiserImpl& net, const torch::Device& de
   const torch::Tensor eps =
       net.forward((cfg ? torch::cat({x, x}, 0) : x).to(device), mask.expand({batch, 1, L}).contiguous().to(device),
                    torch::full({batch}, k, torch::kLong).to(device), torch::full({batch, 1}, condition).to(device),
-                   keep.to(device))
+                   keep.to(device), scene.defined() ? (cfg ? torch::cat({scene, scene}, 0) : scene).to(device) : scene)
           .to(torch::kCPU);
   if (!cfg) return eps;
   const torch::Tensor eps_c = eps.narrow(0, 0, n);
@@ -54,12 +54,7 @@ torch::Tensor guidedPrediction(model::DenoiserImpl& net, const torch::Device& de
 torch::Tensor predictedClean(const model::NoiseSchedule& schedule, model::Prediction kind, const torch::Tensor& x,
                              const torch::Tensor& prediction, int k) {
   const double ab = schedule.alphaBar(k);
-  switch (kind) {
-    case model::Prediction::Noise: return (x - std::sqrt(1.0 - ab) * prediction) / std::sqrt(ab);
-    case model::Prediction::Data: return prediction.clone();
-    case model::Prediction::Velocity: return std::sqrt(ab) * x - std::sqrt(1.0 - ab) * prediction;
-  }
-  return prediction.clone();
+  return model::predictedClean(kind, x, prediction, torch::tensor(std::sqrt(ab)), torch::tensor(std::sqrt(1.0 - ab)));
 }
 
 torch::Tensor reverseMean(const model::NoiseSchedule& schedule, model::Prediction kind, const torch::Tensor& x,

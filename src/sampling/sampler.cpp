@@ -7,6 +7,7 @@
 #include <tuple>
 #include <utility>
 
+#include "model/scene_features.h"
 #include "model/torch_model.h"
 #include "reverse_process.h"
 #include "ompl_ddp/sampling/option_table.h"
@@ -153,7 +154,20 @@ const model::DiffusionModel& ModelSet::forStrategy(Strategy s) const {
 }
 
 DiffusionSampler::DiffusionSampler(std::shared_ptr<const scene::CollisionWorld> world, ModelSet models)
-    : world_(std::move(world)), models_(std::move(models)) {}
+    : world_(std::move(world)), models_(std::move(models)) {
+  const auto grid = [&](const std::shared_ptr<const model::DiffusionModel>& m) -> std::shared_ptr<const scene::DistanceGrid> {
+    if (!m || m->info().network.scene_input == model::SceneInput::None) return nullptr;
+    return std::make_shared<const scene::DistanceGrid>(model::sceneGrid(*world_, m->info().network, m->info().normalizer));
+  };
+  dense_grid_ = grid(models_.dense);
+  sparse_grid_ = grid(models_.sparse);
+}
+
+const scene::DistanceGrid* DiffusionSampler::sceneGrid(const model::DiffusionModel& model) const {
+  if (models_.dense.get() == &model) return dense_grid_.get();
+  if (models_.sparse.get() == &model) return sparse_grid_.get();
+  return nullptr;
+}
 
 namespace {
 
@@ -251,14 +265,15 @@ std::vector<double> collidingFractions(const torch::Tensor& x0, const model::Nor
   return fractions;
 }
 
-// The samples x drawn again with weights exp(-steer f), f their predicted paths' colliding
-// fractions (systematic resampling, one uniform draw from the sampler's stream).
-torch::Tensor steerSamples(const torch::Tensor& x, const std::vector<double>& colliding, double steer, at::Generator& gen) {
+// The samples drawn again with weights exp(-steer f), f their predicted paths' colliding
+// fractions (systematic resampling, one uniform draw from the sampler's stream): the indices of
+// the samples kept.
+torch::Tensor steerSamples(const std::vector<double>& colliding, double steer, at::Generator& gen) {
   const double fewest = *std::min_element(colliding.begin(), colliding.end());
   std::vector<double> weights;
   for (double f : colliding) weights.push_back(std::exp(-steer * (f - fewest)));
   const double u = torch::rand({1}, gen, torch::kFloat64).item<double>();
-  return x.index_select(0, torch::tensor(systematicResample(weights, u), torch::kLong));
+  return torch::tensor(systematicResample(weights, u), torch::kLong);
 }
 
 // Best-of-n: a valid path first, then the highest dense return (Diffuser's sort_by_values) or,
@@ -314,6 +329,10 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
     x = std::sqrt(ab) * straightSegment(cond, o.start_repeats, o.goal_repeats) + std::sqrt(1.0 - ab) * x;
   }
   x = applyConditioning(x, cond);
+  // A model with scene input reads the scene at its own last estimate of the paths; none yet.
+  const scene::DistanceGrid* grid = sceneGrid(m);
+  const torch::Tensor grid_tensor = grid ? model::sceneGridTensor(*grid).unsqueeze(0) : torch::Tensor();
+  torch::Tensor scene_features = grid ? torch::zeros({n, info.network.sceneChannels(), L}) : torch::Tensor();
 
   SampleResult result;
   for (std::size_t i = 0; i < steps.size(); ++i) {
@@ -333,9 +352,13 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
     const bool steer = o.steer > 0 && i + 2 < steps.size();
     torch::Tensor predicted_clean;
     for (int r = 0; r <= repeats; ++r) {
-      const torch::Tensor prediction = guidedPrediction(net, device, x, cond.mask, k, c, w, cfg);
-      if (steer && r == repeats) {
+      const torch::Tensor prediction = guidedPrediction(net, device, x, cond.mask, k, c, w, cfg, scene_features);
+      if ((steer && r == repeats) || grid) {
         predicted_clean = applyConditioning(predictedClean(sch, info.train.prediction, x, prediction, k), cond);
+      }
+      if (grid) {
+        scene_features = model::sceneFeatures(grid_tensor, predicted_clean.clamp(-1.0, 1.0), torch::ones({n, 1}),
+                                              info.network.scene_distance_scale);
       }
       double sigma = 0;
       torch::Tensor mean = reverseMean(sch, info.train.prediction, x, prediction, k, k_prev, o.eta, sigma);
@@ -347,7 +370,11 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
         x = applyConditioning(std::sqrt(back) * x + std::sqrt(1.0 - back) * torch::randn({n, D, L}, gen, torch::kFloat32), cond);
       }
     }
-    if (steer) x = steerSamples(x, collidingFractions(predicted_clean, info.normalizer, *world_), o.steer, gen);
+    if (steer) {
+      const torch::Tensor kept = steerSamples(collidingFractions(predicted_clean, info.normalizer, *world_), o.steer, gen);
+      x = x.index_select(0, kept);
+      if (grid) scene_features = scene_features.index_select(0, kept);
+    }
     result.steps_done = static_cast<int>(i + 1);
   }
   result.denoise_ms = elapsedMs(t_start);

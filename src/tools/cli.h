@@ -56,4 +56,8 @@ std::string commandLine(const CLI::App& cmd);
 /// parseQueryPose (CLI11 refuses both). Throws UsageError.
 std::pair<geometry::Pose, geometry::Pose> resolveQuery(const scene::Scene& scene, const QueryFlags& flags);
 
+/// Scenes from a comma-separated list of scene files and random:N (N random scenes drawn with
+/// `seed`, scene/random_scenes.h). Throws UsageError naming `flag`, or the scene file's error.
+std::vector<scene::Scene> sceneList(const std::string& list, std::uint64_t seed, const std::string& flag);
+
 }  // namespace ompl_ddp::cli

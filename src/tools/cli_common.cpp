@@ -1,4 +1,8 @@
 #include "cli.h"
+
+#include <sstream>
+
+#include "ompl_ddp/scene/random_scenes.h"
 #include "ompl_ddp/scene/world.h"
 #include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/parse.h"
@@ -85,6 +89,27 @@ std::pair<geometry::Pose, geometry::Pose> resolveQuery(const scene::Scene& scene
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--query: ") + e.what());
   }
+}
+
+std::vector<scene::Scene> sceneList(const std::string& list, std::uint64_t seed, const std::string& flag) {
+  std::vector<scene::Scene> scenes;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    int count = 0;
+    try {
+      count = scene::randomSceneCount(item);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(flag + ": " + e.what());
+    }
+    if (count > 0) {
+      for (auto& s : scene::randomScenes(count, seed)) scenes.push_back(std::move(s));
+    } else if (!item.empty()) {
+      scenes.push_back(scene::loadScene(item));
+    }
+  }
+  if (scenes.empty()) throw UsageError(flag + ": no scene in \"" + list + "\"");
+  return scenes;
 }
 
 }  // namespace ompl_ddp::cli

@@ -45,6 +45,7 @@ void addTrain(CLI::App& app, const std::string& command_line) {
     std::string prediction{model::toString(t.train.prediction)};
     std::string weighting{model::toString(t.train.loss_weighting)};
     std::string orientation{model::toString(t.orientation)};
+    std::string scene_input{model::toString(t.network.scene_input)};
     bool quiet = false;
   };
   auto opt = std::make_shared<Options>();
@@ -65,6 +66,16 @@ void addTrain(CLI::App& app, const std::string& command_line) {
                   "model: the network denoises x y z and the quaternion; progress: x y z only, orientations slerped "
                   "by arc-length progress")
       ->check(CLI::IsMember({"model", "progress"}))
+      ->capture_default_str();
+  cmd->add_option("--scene-input", opt->scene_input,
+                  "none, or distance: the scene's distance field read at the model's estimate of the path (needs a data set "
+                  "of many scenes; the general model)")
+      ->check(CLI::IsMember({"none", "distance"}))
+      ->capture_default_str();
+  cmd->add_option("--scene-resolution", opt->t.network.scene_resolution, "With --scene-input distance: grid spacing (m)")
+      ->capture_default_str();
+  cmd->add_option("--scene-distance-scale", opt->t.network.scene_distance_scale,
+                  "With --scene-input distance: the feature is tanh(distance / this) (m)")
       ->capture_default_str();
   cmd->add_option("--prediction", opt->prediction, "What the network predicts: eps (noise), x0 (clean path) or v")
       ->check(CLI::IsMember({"eps", "x0", "v"}))
@@ -113,6 +124,7 @@ void addTrain(CLI::App& app, const std::string& command_line) {
     opt->t.train.prediction = model::predictionFromString(opt->prediction);
     opt->t.train.loss_weighting = model::lossWeightingFromString(opt->weighting);
     opt->t.orientation = model::orientationModeFromString(opt->orientation);
+    opt->t.network.scene_input = model::sceneInputFromString(opt->scene_input);
     opt->t.progress = !opt->quiet;
     opt->t.command = command_line;
     const model::TrainReport r = model::train(opt->t);
@@ -126,9 +138,10 @@ void addTrain(CLI::App& app, const std::string& command_line) {
 void printModelInfo(const std::string& path) {
   const model::ModelInfo i = model::readModelInfo(path);
   const std::string mults = joinMults(i.network.dim_mults);
-  std::printf("%s\n  scene '%s' (geometry %s), reward %s, return scale %.4f, trained on T = %d\n", path.c_str(),
-              i.scene.name.c_str(), scene::formatHash(i.scene.geometry_hash).c_str(), scene::toString(i.reward), i.return_scale,
-              i.train_length);
+  std::printf("%s\n  scene '%s' (geometry %s; plans in %s), reward %s, return scale %.4f, trained on T = %d\n", path.c_str(),
+              i.scene.name.c_str(), scene::formatHash(i.scene.geometry_hash).c_str(),
+              i.scene.scope == model::ModelScope::Workspace ? "any scene of its workspace" : "this scene only",
+              scene::toString(i.reward), i.return_scale, i.train_length);
   if (i.network.architecture == model::Architecture::EqNet) {
     std::printf("  network: eqnet, dim %d, %d blocks, kernel %d (receptive field %d states), %lld parameters; K = %d cosine\n",
                 i.network.base_dim, i.network.blocks, i.network.kernel, 2 * i.network.receptiveRadius() + 1,

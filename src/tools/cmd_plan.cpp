@@ -169,23 +169,95 @@ void addPlan(CLI::App& app) {
   });
 }
 
+std::vector<sampling::Strategy> parseStrategies(const std::string& list) {
+  if (list == "all") return sampling::allStrategies();
+  std::vector<sampling::Strategy> strategies;
+  std::stringstream ss(list);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    try {
+      strategies.push_back(sampling::strategyFromString(name));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--strategies: ") + e.what());
+    }
+  }
+  return strategies;
+}
+
+struct EvalFlags {
+  std::string scene, scenes, models, strategies = "all";
+  std::uint64_t scene_seed = 1;
+  int queries = 50;
+  std::uint64_t query_seed = 1;
+  bool quiet = false;
+  bool same_orientation = false;
+  bool json = false;
+  std::string per_query;
+  SamplerFlags flags;
+};
+
+// The evaluation's options and its merged rows (with every scene's own when there are several).
+void printEval(const EvalFlags& opt, const sampling::SamplerOptions& so, const std::vector<sampling::SceneEvaluation>& scenes,
+               const std::vector<sampling::EvalRow>& rows) {
+  double reference_sum = 0;
+  int reference_count = 0, evaluated = 0;
+  for (const auto& e : scenes) {
+    evaluated += e.skipped.empty() ? 1 : 0;
+    for (double r : e.reference_lengths) {
+      if (std::isfinite(r)) {
+        reference_sum += r;
+        ++reference_count;
+      }
+    }
+  }
+  const double reference_mean = reference_count > 0 ? reference_sum / reference_count : 0.0;
+  const std::string name = scenes.size() == 1 ? scenes.front().scene : std::to_string(evaluated) + " scenes";
+  if (opt.json) {
+    nlohmann::json j = {{"scene", name},
+                        {"queries", opt.queries},
+                        {"query_seed", opt.query_seed},
+                        {"vary_orientation", !opt.same_orientation},
+                        {"sampler", so},
+                        {"shortest_mean", reference_mean},
+                        {"shortest_count", reference_count},
+                        {"rows", rows}};
+    if (scenes.size() > 1) {
+      nlohmann::json per_scene = nlohmann::json::array();
+      for (const auto& e : scenes) per_scene.push_back({{"scene", e.scene}, {"skipped", e.skipped}, {"rows", e.rows}});
+      j["scenes"] = per_scene;
+    }
+    std::printf("%s\n", j.dump().c_str());
+    return;
+  }
+  std::printf("scene %s, %d crossing queries%s (seed %llu%s), horizon %d, n = %d (%s), %d denoising steps, eta %g, %s, seed %llu, "
+              "re-timing %s\nshortest collision-free length (grid search + shortcutting): mean %.3f m over %d queries\n\n%s",
+              name.c_str(), opt.queries, scenes.size() == 1 ? "" : " a scene", static_cast<unsigned long long>(opt.query_seed),
+              opt.same_orientation ? "" : ", every second with random orientations", so.horizon, so.samples,
+              so.prefer_short ? "the shortest valid" : "the valid of highest return", so.steps, so.eta,
+              sampling::guidanceText(so).c_str(), static_cast<unsigned long long>(so.seed), so.retime ? "on" : "off", reference_mean,
+              reference_count, sampling::formatEvalTable(rows).c_str());
+  if (scenes.size() == 1) return;
+  std::printf("\nvalid queries by scene:\n");
+  for (const auto& e : scenes) {
+    std::printf("  %s:", e.scene.c_str());
+    if (!e.skipped.empty()) std::printf(" skipped (%s)", e.skipped.c_str());
+    for (const auto& r : e.rows) std::printf(" %s %d/%d", sampling::toString(r.strategy), r.valid, r.queries);
+    std::printf("\n");
+  }
+}
+
 void addEval(CLI::App& app) {
-  struct Options {
-    std::string scene, models, strategies = "all";
-    int queries = 50;
-    std::uint64_t query_seed = 1;
-    bool quiet = false;
-    bool same_orientation = false;
-    bool json = false;
-    std::string per_query;
-    SamplerFlags flags;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<EvalFlags>();
   auto* cmd = app.add_subcommand("eval", "Measure planning quality on random crossing queries");
-  cmd->add_option("--scene", opt->scene, "Scene file (YAML)")->required();
+  auto* one = cmd->add_option("--scene", opt->scene, "Scene file (YAML)");
+  auto* many = cmd->add_option("--scenes", opt->scenes,
+                               "Several scenes, comma-separated: YAML files and random:N (N random scenes of --scene-seed); "
+                               "the table is over all of them");
+  one->excludes(many);
+  cmd->add_option("--scene-seed", opt->scene_seed, "Seed of the random scenes of --scenes")->capture_default_str();
   cmd->add_option("--models", opt->models, "Model directory")->required();
   cmd->add_option("--strategies", opt->strategies, "Comma-separated strategies, or all")->capture_default_str();
-  cmd->add_option("--queries", opt->queries, "Number of random start/goal pairs across the obstacle")
+  cmd->add_option("--queries", opt->queries, "Number of random start/goal pairs across the obstacle (a scene)")
       ->check(numberIn(1, 100000))
       ->capture_default_str();
   cmd->add_option("--query-seed", opt->query_seed, "Seed of the query draw")->capture_default_str();
@@ -196,56 +268,24 @@ void addEval(CLI::App& app) {
   cmd->add_flag("--json", opt->json, "Print one JSON object (the options and every row with its queries) instead of the table");
   opt->flags.add(*cmd, false);
   cmd->callback([opt]() {
-    const scene::Scene scene = scene::loadScene(opt->scene);
-    std::vector<sampling::Strategy> strategies;
-    if (opt->strategies == "all") {
-      strategies = sampling::allStrategies();
-    } else {
-      std::stringstream ss(opt->strategies);
-      std::string name;
-      while (std::getline(ss, name, ',')) {
-        try {
-          strategies.push_back(sampling::strategyFromString(name));
-        } catch (const std::invalid_argument& e) {
-          throw UsageError(std::string("--strategies: ") + e.what());
-        }
-      }
-    }
+    if (opt->scene.empty() && opt->scenes.empty()) throw UsageError("eval: give --scene FILE or --scenes LIST");
+    const std::vector<scene::Scene> scenes =
+        opt->scene.empty() ? sceneList(opt->scenes, opt->scene_seed, "--scenes") : std::vector<scene::Scene>{scene::loadScene(opt->scene)};
+    const std::vector<sampling::Strategy> strategies = parseStrategies(opt->strategies);
     const sampling::SamplerOptions so = opt->flags.resolve();
-    const auto world = std::make_shared<const scene::CollisionWorld>(scene);
-    const sampling::DiffusionSampler sampler(world, sampling::ModelSet::loadDirectory(opt->models, scene, opt->flags.device));
-    const auto queries = sampling::crossingQueries(*world, opt->queries, opt->query_seed, !opt->same_orientation);
-    const auto reference = sampling::referenceLengths(*world, queries);
-    const auto rows = sampling::evaluateStrategies(sampler, queries, strategies, so, !opt->quiet, reference);
-    if (!opt->per_query.empty()) util::writeFileAtomically(opt->per_query, sampling::formatEvalQueriesCsv(rows, queries));
-    double reference_sum = 0;
-    int reference_count = 0;
-    for (double r : reference) {
-      if (std::isfinite(r)) {
-        reference_sum += r;
-        ++reference_count;
-      }
+    const auto evaluations = sampling::evaluateScenes(scenes, opt->models, strategies, so, opt->queries, opt->query_seed,
+                                                      !opt->same_orientation, !opt->quiet, opt->flags.device);
+    std::vector<std::vector<sampling::EvalRow>> rows;
+    std::vector<scene::Query> queries;
+    for (const auto& e : evaluations) {
+      if (!e.skipped.empty()) continue;
+      rows.push_back(e.rows);
+      queries.insert(queries.end(), e.queries.begin(), e.queries.end());
     }
-    const double reference_mean = reference_count > 0 ? reference_sum / reference_count : 0.0;
-    if (opt->json) {
-      const nlohmann::json j = {{"scene", scene.name},
-                                {"queries", opt->queries},
-                                {"query_seed", opt->query_seed},
-                                {"vary_orientation", !opt->same_orientation},
-                                {"sampler", so},
-                                {"shortest_mean", reference_mean},
-                                {"shortest_count", reference_count},
-                                {"rows", rows}};
-      std::printf("%s\n", j.dump().c_str());
-      return;
-    }
-    std::printf("scene %s, %d crossing queries (seed %llu%s), horizon %d, n = %d (%s), %d denoising steps, eta %g, %s, seed %llu, "
-                "re-timing %s\nshortest collision-free length (grid search + shortcutting): mean %.3f m over %d queries\n\n%s",
-                scene.name.c_str(), opt->queries, static_cast<unsigned long long>(opt->query_seed),
-                opt->same_orientation ? "" : ", every second with random orientations", so.horizon, so.samples,
-                so.prefer_short ? "the shortest valid" : "the valid of highest return", so.steps, so.eta,
-                sampling::guidanceText(so).c_str(), static_cast<unsigned long long>(so.seed), so.retime ? "on" : "off",
-                reference_mean, reference_count, sampling::formatEvalTable(rows).c_str());
+    if (rows.empty()) throw UsageError("eval: no scene has a crossing query");
+    const auto merged = rows.size() == 1 ? rows.front() : sampling::mergeEvalRows(rows);
+    if (!opt->per_query.empty()) util::writeFileAtomically(opt->per_query, sampling::formatEvalQueriesCsv(merged, queries));
+    printEval(*opt, so, evaluations, merged);
   });
 }
 

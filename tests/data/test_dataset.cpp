@@ -187,3 +187,52 @@ TEST(Dataset, StatsOfTheScn1DataSet) {
   EXPECT_LE(st.dense_return_max, 0.0);
   EXPECT_GE(st.dense_return_min, -scene::returnScale(33) - 1e-6);
 }
+
+// A set of many scenes: each path labelled by its own scene's world, the scenes and their
+// indices written and read back; a set of one scene stays version 1.
+TEST(Dataset, ManyScenesAreLabelledEachByItsSceneAndRoundTrip) {
+  TempDir dir("dataset_scenes");
+  const scene::Scene scn1 = scene::loadScene(sourcePath("config/scenes/scn1.yaml"));
+  const scene::Scene wall = scene::loadScene(sourcePath("config/scenes/wall.yaml"));
+  data::GenerateOptions o;
+  o.paths = 40;
+  o.length = 16;
+  o.progress = false;
+  const data::Dataset ds = data::generateDataset({scn1, wall}, "two", o);
+  ASSERT_EQ(ds.scenes.size(), 2u);
+  const scene::CollisionWorld w1(scn1), w2(wall);
+  for (std::int64_t n = 0; n < ds.paths; ++n) {
+    EXPECT_EQ(ds.scene_index[static_cast<std::size_t>(n)], static_cast<float>(n % 2));
+    const scene::CollisionWorld& w = n % 2 == 0 ? w1 : w2;
+    for (int t = 0; t < ds.states(); t += 4) {
+      const double expected = scene::denseReward(w.signedClearance(ds.pose(n, t).position));
+      EXPECT_NEAR(ds.dense_reward[static_cast<std::size_t>(n * ds.states() + t)], expected, 1e-6);
+    }
+  }
+  data::writeDataset(ds, dir.file("two.npz"));
+  const data::Dataset back = data::readDataset(dir.file("two.npz"));
+  EXPECT_EQ(back.meta.format_version, 2);
+  EXPECT_EQ(back.meta.scene_name, "two");
+  ASSERT_EQ(back.scenes.size(), 2u);
+  EXPECT_EQ(back.scenes[1].geometryHash(), wall.geometryHash());
+  EXPECT_EQ(back.scene_index, ds.scene_index);
+  EXPECT_EQ(back.poses, ds.poses);
+  // One scene: version 1, no scene members, the obstacle count recorded.
+  data::writeDataset(small(1, 10), dir.file("one.npz"));
+  const data::Dataset one = data::readDataset(dir.file("one.npz"));
+  EXPECT_EQ(one.meta.format_version, 1);
+  EXPECT_TRUE(one.scenes.empty());
+  EXPECT_EQ(one.meta.obstacles, 1);
+  // Scenes of different workspaces are refused; a bad scene index too.
+  scene::Scene other = scn1;
+  other.workspace_max.x() = 0.6;
+  EXPECT_THROW(data::generateDataset({scn1, other}, "mixed", o), std::invalid_argument);
+  auto members = data::decodeNpz(util::readFile(dir.file("two.npz")), "two");
+  auto index = data::decodeNpy(members.at("scene_index.npy"), "index");
+  const float bad = 2.0f;
+  std::memcpy(index.bytes.data(), &bad, sizeof bad);
+  members["scene_index.npy"] = data::encodeNpy(index);
+  util::writeFileAtomically(dir.file("bad.npz"), data::encodeNpz(members));
+  EXPECT_NE(errorOf(dir.file("bad.npz")).find("scene_index.npy: 2.000000 is not the index of one of the 2 scenes"), std::string::npos)
+      << errorOf(dir.file("bad.npz"));
+}

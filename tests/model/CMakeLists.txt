@@ -20,6 +20,7 @@ function(ompl_ddp_torch_test name)
 endfunction()
 
 ompl_ddp_torch_test(test_model SOURCES test_schedule.cpp test_network.cpp test_checkpoint.cpp test_trainer.cpp test_compute.cpp
+                    test_general_model.cpp
                     LABELS model)
 ompl_ddp_torch_test(test_sampling SOURCES ../sampling/test_cost.cpp ../sampling/test_sampler.cpp ../sampling/test_evaluate.cpp
                     ../sampling/test_quality.cpp

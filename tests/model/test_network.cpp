@@ -37,7 +37,7 @@ NetworkConfig smallConfig(Architecture a, int state_dim = 7) {
 torch::Tensor run(DenoiserImpl& net, const torch::Tensor& x, double cond = -0.2, double keep = 1.0) {
   const std::int64_t B = x.size(0), L = x.size(2);
   return net.forward(x, torch::zeros({B, 1, L}), torch::full({B}, 4, torch::kLong), torch::full({B, 1}, cond),
-                     torch::full({B, 1}, keep));
+                     torch::full({B, 1}, keep), {});
 }
 
 }  // namespace

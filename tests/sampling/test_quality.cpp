@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "../support/run.h"
 #include "ompl_ddp/sampling/quality.h"
 
@@ -68,4 +70,47 @@ TEST(Quality, RotationFiguresOfAPathThatTurnsAndTurnsBack) {
   const auto f = sampling::rotationFigures(path);
   EXPECT_NEAR(f.max_from_start, 0.5, 1e-12);
   EXPECT_NEAR(f.total, 1.0, 1e-12);
+}
+
+// Rows of several scenes merged: counts summed, means weighted by the queries they are over
+// (the length ratio by the queries with a reference, the turns by their own counts), the
+// largest gap kept, the median time of all queries, the queries renumbered.
+TEST(Quality, RowsOfSeveralScenesMergeAsOneEvaluation) {
+  const auto row = [](int queries, int valid, double gap, double ratio, int references, double time) {
+    sampling::EvalRow r;
+    r.strategy = sampling::Strategy::CfgDense;
+    r.queries = queries;
+    r.valid = valid;
+    r.valid_fraction = static_cast<double>(valid) / queries;
+    r.mean_model_goal_gap = gap;
+    r.max_goal_gap = 2 * gap;
+    r.mean_length_ratio = ratio;
+    r.equal_orientation_queries = queries;
+    r.mean_max_rotation_equal = 0.0;
+    for (int q = 0; q < queries; ++q) {
+      sampling::EvalQuery e;
+      e.query = q;
+      e.shortest = q < references ? 0.4 : std::nan("");
+      e.time_ms = time + q;
+      r.per_query.push_back(e);
+    }
+    return r;
+  };
+  const auto merged = sampling::mergeEvalRows({{row(2, 1, 0.01, 1.2, 2, 10)}, {row(3, 3, 0.02, 1.5, 1, 100)}});
+  ASSERT_EQ(merged.size(), 1u);
+  const auto& m = merged.front();
+  EXPECT_EQ(m.queries, 5);
+  EXPECT_EQ(m.valid, 4);
+  EXPECT_DOUBLE_EQ(m.valid_fraction, 0.8);
+  EXPECT_DOUBLE_EQ(m.mean_model_goal_gap, (2 * 0.01 + 3 * 0.02) / 5);
+  EXPECT_DOUBLE_EQ(m.max_goal_gap, 0.04);
+  EXPECT_DOUBLE_EQ(m.mean_length_ratio, (2 * 1.2 + 1 * 1.5) / 3);
+  EXPECT_EQ(m.equal_orientation_queries, 5);
+  EXPECT_TRUE(std::isnan(m.mean_extra_rotation));
+  ASSERT_EQ(m.per_query.size(), 5u);
+  EXPECT_EQ(m.per_query[3].query, 3);
+  EXPECT_DOUBLE_EQ(m.median_time_ms, 100);  // of 10, 11, 100, 101, 102
+  sampling::EvalRow cg = row(1, 1, 0, 1, 1, 1);
+  cg.strategy = sampling::Strategy::Cg;
+  EXPECT_THROW(sampling::mergeEvalRows({{row(1, 1, 0, 1, 1, 1)}, {cg}}), std::invalid_argument);
 }

@@ -94,7 +94,7 @@ TEST(Sampler, GuidanceCombinesTheTwoPassesAsEpsUncondPlusWTimesDifference) {
   const torch::Tensor mask = torch::zeros({1, 1, 17});
   const auto single = [&](double keep) {
     return net->forward(x, mask.expand({2, 1, 17}), torch::full({2}, 7, torch::kLong), torch::full({2, 1}, -0.3),
-                        torch::full({2, 1}, keep));
+                        torch::full({2, 1}, keep), {});
   };
   const torch::Tensor eps_c = single(1.0), eps_u = single(0.0);
   for (double w : {0.0, 1.0, 1.2, 3.0}) {

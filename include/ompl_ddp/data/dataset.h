@@ -14,7 +14,9 @@
 
 namespace ompl_ddp::data {
 
-constexpr int kDatasetFormatVersion = 1;
+/// Version 1: one scene. Version 2: many scenes (Dataset::scenes), the scene of each path in
+/// scene_index. A one-scene set is written as version 1, as before there were two.
+constexpr int kDatasetFormatVersion = 2;
 constexpr int kStateDim = 7;  ///< x, y, z, qx, qy, qz, qw
 
 struct DatasetMeta {
@@ -28,6 +30,9 @@ struct DatasetMeta {
   double end_effector_radius{0.0};
   Eigen::Vector3d workspace_min{Eigen::Vector3d::Zero()};
   Eigen::Vector3d workspace_max{Eigen::Vector3d::Zero()};
+  /// Obstacles of the scene; -1 = not recorded (files written before the key). A model trained
+  /// on a scene without obstacles has learned no scene: it plans in any scene of the workspace.
+  int obstacles{-1};
 };
 
 struct Dataset {
@@ -38,6 +43,10 @@ struct Dataset {
   std::vector<float> sparse_reward;  ///< paths x (T+1)
   std::vector<float> dense_return;   ///< paths
   std::vector<float> sparse_return;  ///< paths
+  /// A set of many scenes: every scene (boxes and spheres), and the index of each path's scene
+  /// (whole numbers as float32, as in the file). Empty for a set of one scene (meta names it).
+  std::vector<scene::Scene> scenes;
+  std::vector<float> scene_index;
 
   int states() const { return meta.length + 1; }
   geometry::Pose pose(std::int64_t path, int state) const;
@@ -51,6 +60,10 @@ struct GenerateOptions {
 };
 
 Dataset generateDataset(const scene::Scene& scene, const GenerateOptions& options);
+/// The same over many scenes of one workspace: path n lies in scene n mod scenes.size(), labelled
+/// by that scene's world. meta names the set `set_name`; its hash is that of every scene's
+/// geometry. Throws std::invalid_argument for no scenes or scenes of different workspaces.
+Dataset generateDataset(const std::vector<scene::Scene>& scenes, const std::string& set_name, const GenerateOptions& options);
 
 /// Writes the .npz atomically (temporary file + rename).
 void writeDataset(const Dataset& dataset, const std::string& path);

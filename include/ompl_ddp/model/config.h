@@ -48,15 +48,28 @@ enum class OrientationMode {
   Progress,
 };
 
+/// What of the scene the network sees besides the path.
+enum class SceneInput {
+  /// "none": nothing; the model knows the scene it was trained for, or none (a prior).
+  None,
+  /// "distance": at every state, the signed distance field of the scene read at that state's
+  /// position in the model's own estimate of the clean path (self-conditioning; none at the
+  /// first step): 5 channels, whether an estimate is given, tanh(d / scene_distance_scale) and
+  /// the field's gradient. The general model: trained on many scenes, it plans in new ones.
+  Distance,
+};
+
 const char* toString(Architecture a);
 const char* toString(Prediction p);
 const char* toString(LossWeighting w);
 const char* toString(OrientationMode o);
+const char* toString(SceneInput s);
 /// Parsers of the names above; throw std::invalid_argument listing the valid names.
 Architecture architectureFromString(const std::string& name);
 Prediction predictionFromString(const std::string& name);
 LossWeighting lossWeightingFromString(const std::string& name);
 OrientationMode orientationModeFromString(const std::string& name);
+SceneInput sceneInputFromString(const std::string& name);
 
 struct NetworkConfig {
   Architecture architecture{Architecture::EqNet};
@@ -68,6 +81,14 @@ struct NetworkConfig {
   int groups{8};                ///< unet only: GroupNorm groups
   /// An extra input channel marking inpainted (known) states with 1. See TrainConfig::inpaint_prob.
   bool mask_channel{true};
+  SceneInput scene_input{SceneInput::None};
+  /// SceneInput::Distance: the spacing (m) of the distance grid the features are read from, and
+  /// the distance (m) at which tanh(d / scale) has reached 0.76.
+  double scene_resolution{0.01};
+  double scene_distance_scale{0.03};
+
+  /// The input channels of the scene: 5 for SceneInput::Distance, else 0.
+  int sceneChannels() const { return scene_input == SceneInput::Distance ? 5 : 0; }
 
   /// Paths are padded internally to a multiple of this length (unet: one halving per level).
   int lengthMultiple() const {

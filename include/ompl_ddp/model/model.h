@@ -24,10 +24,25 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-/// The scene a model was trained for: its name and geometry hash (scene::Scene::geometryHash).
+/// Where a model may plan.
+enum class ModelScope {
+  /// "scene": only in the scene it was trained for (its geometry hash): the model has learned
+  /// where that scene's obstacles are.
+  Scene,
+  /// "workspace": in any scene inside the workspace it was trained on: a model trained on a
+  /// scene without obstacles (a prior over paths that the scene enters through cost guidance
+  /// only), or on many scenes with the scene as an input.
+  Workspace,
+};
+const char* toString(ModelScope scope);
+ModelScope modelScopeFromString(const std::string& name);
+
+/// The scene a model was trained for: its name and geometry hash (scene::Scene::geometryHash),
+/// and where the model may plan.
 struct TrainedScene {
   std::string name;
   std::uint64_t geometry_hash{0};
+  ModelScope scope{ModelScope::Scene};
 };
 
 /// Everything a checkpoint says about itself besides the weights (its meta.json, through the
@@ -58,7 +73,9 @@ public:
   const ModelInfo& info() const { return info_; }
   const NoiseSchedule& schedule() const { return schedule_; }
   const std::string& path() const { return path_; }
-  /// Refuses a model trained for another scene geometry (CheckpointError naming both).
+  /// Refuses a scene the model cannot plan in (CheckpointError naming both): one of another
+  /// geometry for a ModelScope::Scene model, one whose workspace leaves the training workspace
+  /// for a ModelScope::Workspace model.
   void checkScene(const scene::Scene& scene) const;
 
   struct Impl;  // the libtorch network; defined in src/model/torch_model.h

@@ -73,6 +73,31 @@ std::vector<EvalRow> evaluateStrategies(const DiffusionSampler& sampler, const s
                                         const std::vector<Strategy>& strategies, SamplerOptions options, bool progress,
                                         const std::vector<double>& reference_lengths = {});
 
+/// The rows of several evaluations (one a scene, each with the same strategies in the same
+/// order) as one: every count summed, every mean weighted by the queries it is over, the
+/// largest gap the largest, the median time of all queries; the queries in order, their index
+/// running on from one evaluation to the next. Throws std::invalid_argument for evaluations of
+/// other strategies.
+std::vector<EvalRow> mergeEvalRows(const std::vector<std::vector<EvalRow>>& evaluations);
+
+/// One scene's evaluation: its queries, their shortest lengths and the rows; `skipped` says why
+/// a scene was not evaluated (no crossing query found), empty otherwise.
+struct SceneEvaluation {
+  std::string scene;
+  std::vector<scene::Query> queries;
+  std::vector<double> reference_lengths;
+  std::vector<EvalRow> rows;
+  std::string skipped;
+};
+
+/// evaluateStrategies in every scene with the models of `model_dir` (loaded for each scene, so
+/// that a model that cannot plan there is refused by name), `count` crossing queries each drawn
+/// with `query_seed`.
+std::vector<SceneEvaluation> evaluateScenes(const std::vector<scene::Scene>& scenes, const std::string& model_dir,
+                                            const std::vector<Strategy>& strategies, const SamplerOptions& options, int count,
+                                            std::uint64_t query_seed, bool vary_orientation, bool progress,
+                                            const std::string& device = "cpu");
+
 /// scene::shortestPathLength of every query (NaN where none exists).
 std::vector<double> referenceLengths(const scene::CollisionWorld& world, const std::vector<scene::Query>& queries);
 

@@ -13,6 +13,7 @@
 #include "ompl_ddp/model/model.h"
 #include "ompl_ddp/sampling/cost.h"
 #include "ompl_ddp/sampling/evaluate.h"
+#include "ompl_ddp/scene/distance_grid.h"
 #include "ompl_ddp/scene/world.h"
 
 namespace ompl_ddp::sampling {
@@ -97,6 +98,8 @@ struct ModelSet {
 
 class DiffusionSampler {
 public:
+  /// A model with scene input (the general model) gets the world's distance grid over its
+  /// workspace, computed here once.
   DiffusionSampler(std::shared_ptr<const scene::CollisionWorld> world, ModelSet models);
 
   /// Samples options.samples paths from start to goal. `stop` is polled between denoising
@@ -108,9 +111,13 @@ public:
   const scene::CollisionWorld& world() const { return *world_; }
   const ModelSet& models() const { return models_; }
 
+  /// The distance grid a model with scene input reads; nullptr for a model without.
+  const scene::DistanceGrid* sceneGrid(const model::DiffusionModel& model) const;
+
 private:
   std::shared_ptr<const scene::CollisionWorld> world_;
   ModelSet models_;
+  std::shared_ptr<const scene::DistanceGrid> dense_grid_, sparse_grid_;
 };
 
 }  // namespace ompl_ddp::sampling
