@@ -246,25 +246,61 @@ void DdpPlanner::resetSearch() {
   if (paths_) paths_->reset();
 }
 
-ob::PlannerStatus DdpPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
-  checkValidity();
+bool DdpPlanner::readyToSolve() {
   if (!sampler_) {
     OMPL_ERROR("%s: no diffusion model: set the parameters model_dir and scene_file, or construct it with a sampler",
                getName().c_str());
-    return ob::PlannerStatus::ABORT;
+    return false;
   }
   try {
     sampling::validate(options_);
     sampler_->models().forStrategy(options_.strategy);
   } catch (const std::exception& e) {
     OMPL_ERROR("%s: %s", getName().c_str(), e.what());
-    return ob::PlannerStatus::ABORT;
+    return false;
   }
   rebuildPaths();
   if (paths_->getProblemDefinition() != pdef_) paths_->setProblemDefinition(pdef_);
+  return true;
+}
 
+bool DdpPlanner::takeBatch(const DiffusionBatch& batch, const ob::OptimizationObjective& opt) {
+  batches_ = batches_ + 1;
+  samples_ = samples_ + static_cast<unsigned int>(batch.paths.size());
+  valid_samples_ = valid_samples_ + static_cast<unsigned int>(batch.solving());
+  for (std::size_t i = 0; i < batch.paths.size(); ++i) {
+    if (batch.valid_prefix[i] < 2) continue;
+    explored_.push_back(std::make_shared<og::PathGeometric>(prefixOf(si_, *batch.paths[i], batch.valid_prefix[i])));
+    explored_solves_.push_back(batch.solves[i]);
+  }
+  if (batch.best_solution >= 0) {
+    const auto b = static_cast<std::size_t>(batch.best_solution);
+    const ob::Cost cost(batch.cost[b]);
+    if (!best_solution_ || opt.isCostBetterThan(cost, ob::Cost(best_cost_))) {
+      best_solution_ = std::make_shared<og::PathGeometric>(*batch.paths[b]);
+      best_cost_ = cost.value();
+      if (const ob::ReportIntermediateSolutionFn& report = pdef_->getIntermediateSolutionCallback()) {
+        std::vector<const ob::State*> states;
+        for (std::size_t k = 1; k + 1 < best_solution_->getStateCount(); ++k) states.push_back(best_solution_->getState(k));
+        report(this, states, cost);
+      }
+    }
+    return true;
+  }
+  if (batch.best_prefix >= 0) {
+    const auto b = static_cast<std::size_t>(batch.best_prefix);
+    if (batch.valid_prefix[b] >= 2 && batch.goal_distance[b] < best_approximate_distance_) {
+      best_approximate_ = std::make_shared<og::PathGeometric>(prefixOf(si_, *batch.paths[b], batch.valid_prefix[b]));
+      best_approximate_distance_ = batch.goal_distance[b];
+    }
+  }
+  return false;
+}
+
+ob::PlannerStatus DdpPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  if (!readyToSolve()) return ob::PlannerStatus::ABORT;
   const ob::OptimizationObjectivePtr opt = detail::objectiveOf(si_, *pdef_);
-  const ob::ReportIntermediateSolutionFn& report = pdef_->getIntermediateSolutionCallback();
   const std::function<bool()> stop = [&ptc] { return ptc.eval(); };
   unsigned int drawn = 0;
   while (!ptc && (max_batches_ == 0 || drawn < max_batches_)) {
@@ -281,36 +317,7 @@ ob::PlannerStatus DdpPlanner::solve(const ob::PlannerTerminationCondition& ptc) 
       }
     }
     ++drawn;
-    const std::shared_ptr<const DiffusionBatch> batch = paths_->batch();
-    batches_ = batches_ + 1;
-    samples_ = samples_ + static_cast<unsigned int>(batch->paths.size());
-    valid_samples_ = valid_samples_ + static_cast<unsigned int>(batch->solving());
-    for (std::size_t i = 0; i < batch->paths.size(); ++i) {
-      if (batch->valid_prefix[i] < 2) continue;
-      explored_.push_back(std::make_shared<og::PathGeometric>(prefixOf(si_, *batch->paths[i], batch->valid_prefix[i])));
-      explored_solves_.push_back(batch->solves[i]);
-    }
-    if (batch->best_solution >= 0) {
-      const auto b = static_cast<std::size_t>(batch->best_solution);
-      const ob::Cost cost(batch->cost[b]);
-      if (!best_solution_ || opt->isCostBetterThan(cost, ob::Cost(best_cost_))) {
-        best_solution_ = std::make_shared<og::PathGeometric>(*batch->paths[b]);
-        best_cost_ = cost.value();
-        if (report) {
-          std::vector<const ob::State*> states;
-          for (std::size_t k = 1; k + 1 < best_solution_->getStateCount(); ++k) states.push_back(best_solution_->getState(k));
-          report(this, states, cost);
-        }
-      }
-      break;  // this call found an exact solution
-    }
-    if (batch->best_prefix >= 0) {
-      const auto b = static_cast<std::size_t>(batch->best_prefix);
-      if (batch->valid_prefix[b] >= 2 && batch->goal_distance[b] < best_approximate_distance_) {
-        best_approximate_ = std::make_shared<og::PathGeometric>(prefixOf(si_, *batch->paths[b], batch->valid_prefix[b]));
-        best_approximate_distance_ = batch->goal_distance[b];
-      }
-    }
+    if (takeBatch(*paths_->batch(), *opt)) break;  // this call found an exact solution
   }
   OMPL_INFORM("%s: %u batches, %u of %u sampled paths valid, %.3f s denoising", getName().c_str(), getBatchCount(),
               getValidSampleCount(), getSampleCount(), getDenoiseSeconds());

@@ -35,84 +35,105 @@ std::string joinMults(const std::vector<int>& mults) {
   return text;
 }
 
-void addTrain(CLI::App& app, const std::string& command_line) {
-  // The flags' defaults are TrainOptions' own: the shipped recipe.
-  struct Options {
-    model::TrainOptions t;
-    std::string reward{scene::toString(t.reward)};
-    std::string mults{joinMults(t.network.dim_mults)};
-    std::string architecture{model::toString(t.network.architecture)};
-    std::string prediction{model::toString(t.train.prediction)};
-    std::string weighting{model::toString(t.train.loss_weighting)};
-    std::string orientation{model::toString(t.orientation)};
-    std::string scene_input{model::toString(t.network.scene_input)};
-    bool quiet = false;
-  };
-  auto opt = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("train", "Train a diffusion model on a data set");
-  cmd->add_option("--data", opt->t.data, "Data set (.npz) from ddp generate")->required();
-  cmd->add_option("--reward", opt->reward, "Return used as the condition: dense or sparse")->capture_default_str();
-  cmd->add_option("--out", opt->t.out, "Model checkpoint to write (the training state goes to OUT.train)")->required();
-  cmd->add_option("--steps", opt->t.steps, "Total training steps")->capture_default_str();
-  cmd->add_flag("--resume", opt->t.resume, "Continue from OUT.train if it exists");
-  cmd->add_option("--arch", opt->architecture, "Network: unet (temporal U-Net) or eqnet (local, shift-equivariant)")
+// The flags' defaults are TrainOptions' own: the shipped recipe.
+struct TrainFlags {
+  model::TrainOptions t;
+  std::string reward{scene::toString(t.reward)};
+  std::string mults{joinMults(t.network.dim_mults)};
+  std::string architecture{model::toString(t.network.architecture)};
+  std::string prediction{model::toString(t.train.prediction)};
+  std::string weighting{model::toString(t.train.loss_weighting)};
+  std::string orientation{model::toString(t.orientation)};
+  std::string scene_input{model::toString(t.network.scene_input)};
+  bool quiet = false;
+};
+
+// The network's sizes, its states and its scene input.
+void addNetworkFlags(CLI::App* cmd, TrainFlags& f) {
+  cmd->add_option("--arch", f.architecture, "Network: unet (temporal U-Net) or eqnet (local, shift-equivariant)")
       ->check(CLI::IsMember({"unet", "eqnet"}))
       ->capture_default_str();
-  cmd->add_option("--dim", opt->t.network.base_dim, "Base channels (unet: finest level; eqnet: every block)")->capture_default_str();
-  cmd->add_option("--mults", opt->mults, "unet: channel multipliers per level")->capture_default_str();
-  cmd->add_option("--blocks", opt->t.network.blocks, "eqnet: residual blocks after the input block")->capture_default_str();
-  cmd->add_option("--kernel", opt->t.network.kernel, "Temporal convolution width (odd)")->capture_default_str();
-  cmd->add_option("--orientation", opt->orientation,
+  cmd->add_option("--dim", f.t.network.base_dim, "Base channels (unet: finest level; eqnet: every block)")->capture_default_str();
+  cmd->add_option("--mults", f.mults, "unet: channel multipliers per level")->capture_default_str();
+  cmd->add_option("--blocks", f.t.network.blocks, "eqnet: residual blocks after the input block")->capture_default_str();
+  cmd->add_option("--kernel", f.t.network.kernel, "Temporal convolution width (odd)")->capture_default_str();
+  cmd->add_option("--orientation", f.orientation,
                   "model: the network denoises x y z and the quaternion; progress: x y z only, orientations slerped "
                   "by arc-length progress")
       ->check(CLI::IsMember({"model", "progress"}))
       ->capture_default_str();
-  cmd->add_option("--scene-input", opt->scene_input,
+  cmd->add_option("--scene-input", f.scene_input,
                   "none, or distance: the scene's distance field read at the model's estimate of the path (needs a data set "
                   "of many scenes; the general model)")
       ->check(CLI::IsMember({"none", "distance"}))
       ->capture_default_str();
-  cmd->add_option("--scene-resolution", opt->t.network.scene_resolution, "With --scene-input distance: grid spacing (m)")
+  cmd->add_option("--scene-resolution", f.t.network.scene_resolution, "With --scene-input distance: grid spacing (m)")
       ->capture_default_str();
-  cmd->add_option("--scene-distance-scale", opt->t.network.scene_distance_scale,
+  cmd->add_option("--scene-distance-scale", f.t.network.scene_distance_scale,
                   "With --scene-input distance: the feature is tanh(distance / this) (m)")
       ->capture_default_str();
-  cmd->add_option("--prediction", opt->prediction, "What the network predicts: eps (noise), x0 (clean path) or v")
+}
+
+// The diffusion process and its loss.
+void addDiffusionFlags(CLI::App* cmd, TrainFlags& f) {
+  cmd->add_option("--prediction", f.prediction, "What the network predicts: eps (noise), x0 (clean path) or v")
       ->check(CLI::IsMember({"eps", "x0", "v"}))
       ->capture_default_str();
-  cmd->add_option("--loss-weighting", opt->weighting, "uniform, or min-snr (Hang et al. 2023)")
+  cmd->add_option("--loss-weighting", f.weighting, "uniform, or min-snr (Hang et al. 2023)")
       ->check(CLI::IsMember({"uniform", "min-snr"}))
       ->capture_default_str();
-  cmd->add_option("--min-snr-gamma", opt->t.train.min_snr_gamma, "gamma of min-snr weighting")->capture_default_str();
-  cmd->add_flag("--cosine-lr", opt->t.train.cosine_lr, "Decay the learning rate to 0 along a half cosine over --steps");
-  cmd->add_option("--batch", opt->t.train.batch, "Batch size")->capture_default_str();
-  cmd->add_option("--lr", opt->t.train.learning_rate, "Adam learning rate")->capture_default_str();
-  cmd->add_option("--ema", opt->t.train.ema_decay, "EMA decay of the sampling weights")->capture_default_str();
-  cmd->add_option("--diffusion-steps", opt->t.train.diffusion_steps, "K, steps of the cosine noise schedule")->capture_default_str();
-  cmd->add_option("--cond-dropout", opt->t.train.cond_dropout, "Probability of dropping the return condition")->capture_default_str();
-  cmd->add_option("--inpaint-prob", opt->t.train.inpaint_prob, "Probability of training a path with a pause at one end")->capture_default_str();
-  cmd->add_option("--max-inpaint", opt->t.train.max_inpaint, "Longest pause (states) in training")->capture_default_str();
-  cmd->add_option("--pause-both", opt->t.train.pause_both, "Fraction of the paused paths that pause at both ends")->capture_default_str();
-  cmd->add_option("--free-pause", opt->t.train.max_free_pause,
+  cmd->add_option("--min-snr-gamma", f.t.train.min_snr_gamma, "gamma of min-snr weighting")->capture_default_str();
+  cmd->add_option("--diffusion-steps", f.t.train.diffusion_steps, "K, steps of the cosine noise schedule")->capture_default_str();
+  cmd->add_option("--cond-dropout", f.t.train.cond_dropout, "Probability of dropping the return condition")->capture_default_str();
+}
+
+// How the training paths are drawn from the data: pauses, waits, parts, labels.
+void addPathFlags(CLI::App* cmd, TrainFlags& f) {
+  cmd->add_option("--inpaint-prob", f.t.train.inpaint_prob, "Probability of training a path with a pause at one end")->capture_default_str();
+  cmd->add_option("--max-inpaint", f.t.train.max_inpaint, "Longest pause (states) in training")->capture_default_str();
+  cmd->add_option("--pause-both", f.t.train.pause_both, "Fraction of the paused paths that pause at both ends")->capture_default_str();
+  cmd->add_option("--free-pause", f.t.train.max_free_pause,
                   "Longest unmarked wait at the goal before its known states (states; 0 = none)")
       ->capture_default_str();
-  cmd->add_option("--free-pause-start", opt->t.train.max_free_pause_start,
+  cmd->add_option("--free-pause-start", f.t.train.max_free_pause_start,
                   "Longest unmarked wait at the start after its known states (states; 0 = none)")
       ->capture_default_str();
-  cmd->add_option("--part-prob", opt->t.train.part_prob,
+  cmd->add_option("--part-prob", f.t.train.part_prob,
                   "Probability of training on a random part of a line (a shorter line at a slower pace)")
       ->capture_default_str();
-  cmd->add_option("--min-part", opt->t.train.min_part, "Shortest part of the line taken with --part-prob (fraction)")
+  cmd->add_option("--min-part", f.t.train.min_part, "Shortest part of the line taken with --part-prob (fraction)")
       ->capture_default_str();
-  cmd->add_option("--sparse-margin", opt->t.train.sparse_margin,
+  cmd->add_option("--sparse-margin", f.t.train.sparse_margin,
                   "With --reward sparse: label states closer than this (m) to an obstacle as collisions")
       ->capture_default_str();
-  cmd->add_option("--seed", opt->t.train.seed, "Random seed")->capture_default_str();
-  cmd->add_option("--checkpoint-every", opt->t.checkpoint_every, "Steps between checkpoints")->capture_default_str();
-  cmd->add_option("--snapshot-every", opt->t.snapshot_every, "Keep a copy of the model every N steps as OUT.stepN (0 = none)")->capture_default_str();
-  cmd->add_option("--device", opt->t.device, "torch device: cpu, cuda, cuda:1")->capture_default_str();
-  cmd->add_option("--threads", opt->t.threads, "torch threads (1 trains as fast as 2 here, docs/SPEED.md; 0 = libtorch's default)")->capture_default_str();
-  cmd->add_flag("--quiet", opt->quiet, "No progress bar");
+}
+
+// The run: data, output, optimiser, checkpoints, device.
+void addRunFlags(CLI::App* cmd, TrainFlags& f) {
+  cmd->add_option("--data", f.t.data, "Data set (.npz) from ddp generate")->required();
+  cmd->add_option("--reward", f.reward, "Return used as the condition: dense or sparse")->capture_default_str();
+  cmd->add_option("--out", f.t.out, "Model checkpoint to write (the training state goes to OUT.train)")->required();
+  cmd->add_option("--steps", f.t.steps, "Total training steps")->capture_default_str();
+  cmd->add_flag("--resume", f.t.resume, "Continue from OUT.train if it exists");
+  cmd->add_flag("--cosine-lr", f.t.train.cosine_lr, "Decay the learning rate to 0 along a half cosine over --steps");
+  cmd->add_option("--batch", f.t.train.batch, "Batch size")->capture_default_str();
+  cmd->add_option("--lr", f.t.train.learning_rate, "Adam learning rate")->capture_default_str();
+  cmd->add_option("--ema", f.t.train.ema_decay, "EMA decay of the sampling weights")->capture_default_str();
+  cmd->add_option("--seed", f.t.train.seed, "Random seed")->capture_default_str();
+  cmd->add_option("--checkpoint-every", f.t.checkpoint_every, "Steps between checkpoints")->capture_default_str();
+  cmd->add_option("--snapshot-every", f.t.snapshot_every, "Keep a copy of the model every N steps as OUT.stepN (0 = none)")->capture_default_str();
+  cmd->add_option("--device", f.t.device, "torch device: cpu, cuda, cuda:1")->capture_default_str();
+  cmd->add_option("--threads", f.t.threads, "torch threads (1 trains as fast as 2 here, docs/SPEED.md; 0 = libtorch's default)")->capture_default_str();
+  cmd->add_flag("--quiet", f.quiet, "No progress bar");
+}
+
+void addTrain(CLI::App& app, const std::string& command_line) {
+  auto opt = std::make_shared<TrainFlags>();
+  auto* cmd = app.add_subcommand("train", "Train a diffusion model on a data set");
+  addRunFlags(cmd, *opt);
+  addNetworkFlags(cmd, *opt);
+  addDiffusionFlags(cmd, *opt);
+  addPathFlags(cmd, *opt);
   cmd->callback([opt, command_line]() {
     try {
       opt->t.reward = scene::rewardTypeFromString(opt->reward);

@@ -149,6 +149,10 @@ public:
 
 private:
   void declareParameters();
+  /// A model, valid options and the batch cache for the problem; logs why not.
+  bool readyToSolve();
+  /// Takes in one batch's paths; true when it holds an exact solution.
+  bool takeBatch(const DiffusionBatch& batch, const ompl::base::OptimizationObjective& objective);
   void setOption(const char* name, double value);
   void setOptionText(const SamplerParameter& parameter, const std::string& text);
   void loadModels();
