@@ -14,6 +14,7 @@ ompl_ddp_library(ompl_ddp_planner
   sampler_parameters.cpp
   diffusion_seed.cpp
   planner_factory.cpp
+  validity_scene.cpp
 )
 # OMPL's CMake config gives variables, no target.
 target_include_directories(ompl_ddp_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})

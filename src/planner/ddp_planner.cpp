@@ -13,6 +13,7 @@
 
 #include "ompl_ddp/planner/sampler_parameters.h"
 #include "ompl_ddp/planner/state_space.h"
+#include "ompl_ddp/planner/validity_scene.h"
 #include "ompl_ddp/util/format.h"
 #include "parameters.h"
 #include "problem.h"
@@ -63,6 +64,14 @@ DdpPlanner::DdpPlanner(const ob::SpaceInformationPtr& si, const std::string& mod
     : DdpPlanner(si) {
   scene_ = scene;
   setModelDirectory(model_dir);
+}
+
+DdpPlanner::DdpPlanner(const ob::SpaceInformationPtr& si, const std::string& model_dir) : DdpPlanner(si) {
+  setModelDirectory(model_dir);
+  if (!any_scene_models_) {
+    throw std::invalid_argument("DdpPlanner: " + model_dir + ": its models plan only in the scene they were trained for; "
+                                "give that scene (the constructor with a scene, or the parameter scene_file)");
+  }
 }
 
 DdpPlanner::~DdpPlanner() = default;
@@ -142,9 +151,44 @@ void DdpPlanner::setSamplerOptions(const sampling::SamplerOptions& options) {
 
 void DdpPlanner::setModelDirectory(const std::string& dir) {
   model_dir_ = dir;
+  any_scene_models_.reset();
   if (dir.empty()) return;
-  if (!scene_ && sampler_) scene_ = sampler_->world().scene();
-  if (scene_) loadModels();  // else when scene_file is set
+  if (!scene_ && sampler_ && !scene_checker_) scene_ = sampler_->world().scene();
+  if (scene_) {
+    loadModels();
+    return;
+  }
+  sampling::ModelSet models;
+  try {
+    models = sampling::ModelSet::loadDirectory(dir);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("DdpPlanner: parameter 'model_dir': ") + e.what());
+  }
+  if (models.anyScene()) {  // the scene comes from the validity checker when solving
+    any_scene_models_ = std::move(models);
+    sampler_.reset();
+    paths_.reset();
+    scene_checker_ = nullptr;
+  }  // else the models are loaded again when scene_file is set
+}
+
+void DdpPlanner::readSceneFromValidityChecker() {
+  const ob::StateValidityChecker* checker = si_->getStateValidityChecker().get();
+  if (sampler_ && scene_checker_ == checker) return;
+  const model::NetworkConfig& network = (any_scene_models_->dense ? any_scene_models_->dense : any_scene_models_->sparse)->info().network;
+  const double resolution = network.scene_input == model::SceneInput::None ? 0.01 : network.scene_resolution;
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  if (pdef_ && pdef_->getStartStateCount() > 0) {
+    orientation = statePose(*si_->getStateSpace(), pdef_->getStartState(0)).orientation;
+  }
+  const scene::Scene scene = sceneFromValidityChecker(*si_, resolution, orientation);
+  if (any_scene_models_->dense) any_scene_models_->dense->checkScene(scene);
+  if (any_scene_models_->sparse) any_scene_models_->sparse->checkScene(scene);
+  sampler_ = std::make_shared<const sampling::DiffusionSampler>(std::make_shared<const scene::CollisionWorld>(scene), *any_scene_models_);
+  paths_.reset();
+  rebuildPaths();
+  scene_checker_ = checker;
+  OMPL_INFORM("%s: read the scene from the validity checker: %zu boxes at %g m", getName().c_str(), scene.obstacles.size(), resolution);
 }
 
 void DdpPlanner::setSceneFile(const std::string& path) {
@@ -184,6 +228,8 @@ void DdpPlanner::loadModels() {
 
 void DdpPlanner::setSampler(std::shared_ptr<const sampling::DiffusionSampler> sampler) {
   sampler_ = std::move(sampler);
+  any_scene_models_.reset();
+  scene_checker_ = nullptr;
   paths_.reset();
   rebuildPaths();
 }
@@ -229,6 +275,11 @@ void DdpPlanner::clearQuery() {
 void DdpPlanner::clear() {
   Planner::clear();
   resetSearch();
+  if (any_scene_models_) {  // the user's scene may have changed: read it again when solving
+    sampler_.reset();
+    paths_.reset();
+    scene_checker_ = nullptr;
+  }
 }
 
 void DdpPlanner::resetSearch() {
@@ -247,6 +298,14 @@ void DdpPlanner::resetSearch() {
 }
 
 bool DdpPlanner::readyToSolve() {
+  if (any_scene_models_) {
+    try {
+      readSceneFromValidityChecker();
+    } catch (const std::exception& e) {
+      OMPL_ERROR("%s: %s", getName().c_str(), e.what());
+      return false;
+    }
+  }
   if (!sampler_) {
     OMPL_ERROR("%s: no diffusion model: set the parameters model_dir and scene_file, or construct it with a sampler",
                getName().c_str());

@@ -122,7 +122,7 @@ std::string guidanceText(const SamplerOptions& o) {
   return util::format("w = %g above %g of the chain, then %g", o.guidance_scale, o.guidance_switch, o.late_guidance_scale);
 }
 
-ModelSet ModelSet::loadDirectory(const std::string& dir, const scene::Scene& scene, const std::string& device) {
+ModelSet ModelSet::loadDirectory(const std::string& dir, const std::string& device) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir)) throw model::CheckpointError(dir + ": model directory does not exist");
   ModelSet set;
@@ -134,13 +134,26 @@ ModelSet ModelSet::loadDirectory(const std::string& dir, const scene::Scene& sce
       throw model::CheckpointError(path + ": holds a " + std::string(scene::toString(m->info().reward)) +
                                    "-reward model, expected " + scene::toString(reward));
     }
-    m->checkScene(scene);
     return m;
   };
   set.dense = load("dense.ckpt", scene::RewardType::Dense);
   set.sparse = load("sparse.ckpt", scene::RewardType::Sparse);
   if (!set.dense && !set.sparse) throw model::CheckpointError(dir + ": holds neither dense.ckpt nor sparse.ckpt");
   return set;
+}
+
+ModelSet ModelSet::loadDirectory(const std::string& dir, const scene::Scene& scene, const std::string& device) {
+  ModelSet set = loadDirectory(dir, device);
+  if (set.dense) set.dense->checkScene(scene);
+  if (set.sparse) set.sparse->checkScene(scene);
+  return set;
+}
+
+bool ModelSet::anyScene() const {
+  const auto any = [](const std::shared_ptr<const model::DiffusionModel>& m) {
+    return !m || m->info().scene.scope == model::ModelScope::Workspace;
+  };
+  return (dense || sparse) && any(dense) && any(sparse);
 }
 
 const model::DiffusionModel& ModelSet::forStrategy(Strategy s) const {
@@ -223,10 +236,10 @@ PathMetrics scorePath(geometry::Path& path, const geometry::Pose& start, const g
     geometry::Path timed = path;
     retimeFreeStates(timed, o.start_repeats, o.goal_repeats);
     geometry::makeHemisphereContinuous(timed);
-    metrics = evaluatePath(timed, start, goal, world, o.start_repeats, o.goal_repeats);
+    metrics = evaluatePath(timed, start, goal, world, o.start_repeats, o.goal_repeats, o.margin);
     bool keep_model_timing = false;
     if (!metrics.valid) {
-      const PathMetrics sampled = evaluatePath(path, start, goal, world, o.start_repeats, o.goal_repeats);
+      const PathMetrics sampled = evaluatePath(path, start, goal, world, o.start_repeats, o.goal_repeats, o.margin);
       if (sampled.valid) {
         metrics = sampled;
         keep_model_timing = true;
@@ -237,7 +250,7 @@ PathMetrics scorePath(geometry::Path& path, const geometry::Pose& start, const g
       metrics.retimed = true;
     }
   } else {
-    metrics = evaluatePath(path, start, goal, world, o.start_repeats, o.goal_repeats);
+    metrics = evaluatePath(path, start, goal, world, o.start_repeats, o.goal_repeats, o.margin);
   }
   metrics.model_goal_gap = model_goal_gap;
   metrics.model_start_gap = model_start_gap;

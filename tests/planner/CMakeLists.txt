@@ -9,6 +9,7 @@ add_executable(test_planner
   test_seeded_planners.cpp
   test_ompl_bench.cpp
   test_thread_safety.cpp
+  test_any_scene.cpp
 )
 target_link_libraries(test_planner PRIVATE ompl_ddp GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_planner PRIVATE OMPL_DDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

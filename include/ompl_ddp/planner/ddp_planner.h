@@ -54,6 +54,12 @@ public:
   DdpPlanner(const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const sampling::DiffusionSampler> sampler);
   /// Loads DIR/dense.ckpt and DIR/sparse.ckpt for `scene` (std::invalid_argument on failure).
   DdpPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& model_dir, const scene::Scene& scene);
+  /// Loads the models of DIR that plan in any scene of their workspace (the general model, or a
+  /// prior trained on an empty scene): the scene is read from the SpaceInformation's own
+  /// StateValidityChecker when solving (planner/validity_scene.h), once per checker and again
+  /// after clear(). std::invalid_argument when a model plans only in its own scene (give it
+  /// one), or when the space's bounds leave the workspace the models were trained on.
+  DdpPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& model_dir);
   ~DdpPlanner() override;
 
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
@@ -131,7 +137,8 @@ public:
   void setMaxBatches(unsigned int batches);
   unsigned int getMaxBatches() const { return max_batches_; }
   /// Loads the models of a directory for the scene (from scene_file or the constructor); with
-  /// no scene yet, they are loaded when scene_file is set.
+  /// no scene yet, models that plan in any scene read it from the validity checker when
+  /// solving, and others are loaded when scene_file is set.
   void setModelDirectory(const std::string& dir);
   const std::string& getModelDirectory() const { return model_dir_; }
   /// Reads a scene file: the world the sampler's cost guidance and checks use.
@@ -156,6 +163,8 @@ private:
   void setOption(const char* name, double value);
   void setOptionText(const SamplerParameter& parameter, const std::string& text);
   void loadModels();
+  /// The sampler of any-scene models for the scene of the SpaceInformation's validity checker.
+  void readSceneFromValidityChecker();
   void resetSearch();
   void rebuildPaths();
 
@@ -166,6 +175,10 @@ private:
   std::string model_dir_;
   std::string scene_file_;
   std::optional<scene::Scene> scene_;
+  /// Models that plan in any scene, waiting for the scene of the validity checker.
+  std::optional<sampling::ModelSet> any_scene_models_;
+  /// The validity checker the sampler's scene was read from (none: a scene file or a sampler).
+  const ompl::base::StateValidityChecker* scene_checker_{nullptr};
 
   // Search state, reset by clear() and by a new problem.
   std::vector<std::shared_ptr<ompl::geometric::PathGeometric>> explored_;  // valid prefixes

@@ -56,6 +56,7 @@ struct SamplerOptions {
   std::optional<double> cost_weight_ee;  ///< unset: the strategy's (endEffectorWeight)
   double cost_weight_collision{3e-2};
   double collision_margin{0.03};
+  double margin{0.0};
   bool retime{false};
   bool prefer_short{true};
   double start_noise{1.0};
@@ -92,6 +93,10 @@ struct ModelSet {
   /// Loads DIR/dense.ckpt and DIR/sparse.ckpt (either may be missing, not both) and checks
   /// that both were trained for `scene`.
   static ModelSet loadDirectory(const std::string& dir, const scene::Scene& scene, const std::string& device = "cpu");
+  /// The same without a scene: the models are checked against one later (checkScene).
+  static ModelSet loadDirectory(const std::string& dir, const std::string& device = "cpu");
+  /// Every model it holds plans in any scene of its workspace (model::ModelScope::Workspace).
+  bool anyScene() const;
   /// The model for a strategy; throws naming the missing file.
   const model::DiffusionModel& forStrategy(Strategy s) const;
 };
