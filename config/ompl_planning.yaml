@@ -26,6 +26,7 @@ planner_configs:
     cost_weight_ee: default             # w_ee of the end-effector cost guidance; default = the strategy's
     cost_weight_collision: 0.03         # w_c of the collision cost guidance (strategy cg)
     collision_margin: 0.03              # clearance (m) below which the collision cost acts
+    margin: 0                           # best of n: clearance (m) a valid path keeps at every state and segment; DdpPlanner checks with its SpaceInformation (planner::useScene's margin, which ddp bench sets to this)
     retime: 0                           # spread the free states evenly in arc length along the sampled path (its geometry unchanged); off = the model's own timing
     prefer_short: 1                     # best of n: the shortest valid path; off = the valid one of highest dense return (Diffuser's choice)
     start_noise: 1                      # fraction of the chain run: 1 from pure noise, s < 1 from the straight segment noised to step s (K - 1) (SDEdit)

@@ -1,9 +1,11 @@
 #include "ompl_ddp/planner/planner_factory.h"
 
 #include <algorithm>
+#include <chrono>
 #include <sstream>
 #include <stdexcept>
 
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -109,6 +111,45 @@ std::vector<std::string> parsePlannerList(const std::string& list) {
   if (out.empty()) throw std::invalid_argument("no planner given");
   return out;
 }
+
+const char* toString(Simplifier s) {
+  switch (s) {
+    case Simplifier::Shortcut: return "shortcut";
+    case Simplifier::Max: return "max";
+  }
+  return "?";
+}
+
+Simplifier simplifierFromString(const std::string& name) {
+  for (Simplifier s : {Simplifier::Shortcut, Simplifier::Max}) {
+    if (name == toString(s)) return s;
+  }
+  throw std::invalid_argument("unknown simplifier \"" + name + "\" (known: shortcut, max)");
+}
+
+void to_json(nlohmann::json& j, Simplifier s) { j = toString(s); }
+
+void from_json(const nlohmann::json& j, Simplifier& s) { s = simplifierFromString(j.get<std::string>()); }
+
+double simplifyPath(og::PathGeometric& path, Simplifier simplifier, const ob::GoalPtr& goal,
+                    const ob::OptimizationObjectivePtr& objective) {
+  const auto t0 = std::chrono::steady_clock::now();
+  og::PathSimplifier simplify(path.getSpaceInformation(), goal, objective);
+  if (simplifier == Simplifier::Max) {
+    simplify.simplifyMax(path);
+  } else {
+    // The order of PathSimplifier::simplify without its B-spline step.
+    bool shorter = true;
+    for (int round = 0; round < 5 && shorter && path.getStateCount() > 2; ++round) {
+      shorter = simplify.reduceVertices(path);
+      simplify.collapseCloseVertices(path);
+      shorter = simplify.shortcutPath(path) || shorter;
+    }
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string simplifiedName(const std::string& planner) { return planner + "-simplified"; }
 
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si, const PlannerModels& models) {
   if (!contains(plannerNames(), name)) throw std::invalid_argument("unknown planner \"" + name + "\" (known: " + joined(plannerNames()) + ")");

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <ompl/base/SpaceInformation.h>
 
 #include "ompl_ddp/planner/state_space.h"
+#include "ompl_ddp/util/format.h"
 
 namespace ompl_ddp::planner {
 
@@ -30,28 +32,45 @@ double workspaceExit(const scene::Scene& scene, const Eigen::Vector3d& a, const 
 
 }  // namespace
 
-SceneValidityChecker::SceneValidityChecker(const ob::SpaceInformationPtr& si, std::shared_ptr<const scene::CollisionWorld> world)
-    : ob::StateValidityChecker(si), world_(std::move(world)) {
+std::shared_ptr<const scene::CollisionWorld> withMargin(std::shared_ptr<const scene::CollisionWorld> world, double margin) {
+  if (!(std::isfinite(margin) && margin >= 0.0)) {
+    throw std::invalid_argument("margin must be >= 0 m, got " + util::format("%g", margin));
+  }
+  if (!world) throw std::invalid_argument("withMargin: no collision world");
+  if (margin == 0.0) return world;
+  // The signed distance of the end-effector sphere is the point's minus the radius
+  // (CollisionWorld::clearance), so a sphere grown by the margin is valid exactly where the
+  // clearance exceeds the margin, and a segment it sweeps freely keeps the margin.
+  scene::Scene padded = world->scene();
+  padded.end_effector_radius += margin;
+  return std::make_shared<const scene::CollisionWorld>(padded);
+}
+
+SceneValidityChecker::SceneValidityChecker(const ob::SpaceInformationPtr& si, std::shared_ptr<const scene::CollisionWorld> world,
+                                           double margin)
+    : ob::StateValidityChecker(si), world_(world), padded_(withMargin(world, margin)), margin_(margin) {
   requireSupportedSpace(*si->getStateSpace(), "SceneValidityChecker");
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 
 bool SceneValidityChecker::isValid(const ob::State* state) const {
-  return world_->isValid(statePosition(*si_->getStateSpace(), state));
+  return padded_->isValid(statePosition(*si_->getStateSpace(), state));
 }
 
 bool SceneValidityChecker::isValid(const ob::State* state, double& dist) const {
   const Eigen::Vector3d p = statePosition(*si_->getStateSpace(), state);
-  dist = world_->clearance(p).distance;
-  return world_->inWorkspace(p) && dist > 0.0;
+  const double padded = padded_->clearance(p).distance;
+  dist = padded + margin_;
+  return padded_->inWorkspace(p) && padded > 0.0;
 }
 
 double SceneValidityChecker::clearance(const ob::State* state) const {
   return world_->clearance(statePosition(*si_->getStateSpace(), state)).distance;
 }
 
-SceneMotionValidator::SceneMotionValidator(const ob::SpaceInformationPtr& si, std::shared_ptr<const scene::CollisionWorld> world)
-    : ob::MotionValidator(si), world_(std::move(world)) {
+SceneMotionValidator::SceneMotionValidator(const ob::SpaceInformationPtr& si, std::shared_ptr<const scene::CollisionWorld> world,
+                                           double margin)
+    : ob::MotionValidator(si), world_(withMargin(std::move(world), margin)) {
   requireSupportedSpace(*si->getStateSpace(), "SceneMotionValidator");
 }
 
@@ -97,9 +116,9 @@ bool SceneMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   return false;
 }
 
-void useScene(const ob::SpaceInformationPtr& si, std::shared_ptr<const scene::CollisionWorld> world) {
-  si->setStateValidityChecker(std::make_shared<SceneValidityChecker>(si, world));
-  si->setMotionValidator(std::make_shared<SceneMotionValidator>(si, world));
+void useScene(const ob::SpaceInformationPtr& si, std::shared_ptr<const scene::CollisionWorld> world, double margin) {
+  si->setStateValidityChecker(std::make_shared<SceneValidityChecker>(si, world, margin));
+  si->setMotionValidator(std::make_shared<SceneMotionValidator>(si, world, margin));
 }
 
 }  // namespace ompl_ddp::planner

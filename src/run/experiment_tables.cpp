@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ompl_ddp/geometry/path.h"
 #include "ompl_ddp/scene/scene_json.h"
 #include "ompl_ddp/sim/render.h"
 #include "ompl_ddp/util/atomic_file.h"
@@ -25,9 +26,17 @@ using nlohmann::json;
 
 namespace {
 
+// geometry::smoothness of the executed TCP path (positions every path_decimation control steps,
+// resampled every 1 cm): about the sum of the squared turning angles of the hand's path.
+double executedSmoothness(const sim::ExecutionResult& x) {
+  geometry::Path path;
+  for (const Eigen::Vector3d& p : x.executed_path) path.emplace_back(p);
+  return path.size() < 3 ? 0.0 : geometry::smoothness(path);
+}
+
 struct Aggregate {
   int runs{0}, reached{0}, arm_runs{0}, ee_runs{0}, errors{0};
-  std::vector<double> arm_seconds, clearance, time_to_goal, length_reached, replans, plan_ms;
+  std::vector<double> arm_seconds, clearance, time_to_goal, length_reached, smoothness_reached, replans, plan_ms;
   int plans{0}, valid_plans{0}, failed_plans{0};
   double sim_s{0}, wall_s{0};
   double max_turn{0};
@@ -47,6 +56,7 @@ Aggregate aggregate(const ExperimentResult& r, const std::string& scene, const s
       ++a.reached;
       a.time_to_goal.push_back(x.time_to_goal_s);
       a.length_reached.push_back(x.path_length_m);
+      a.smoothness_reached.push_back(executedSmoothness(x));
     }
     if (x.arm_collisions > 0) ++a.arm_runs;
     if (x.ee_collisions > 0) ++a.ee_runs;
@@ -84,8 +94,9 @@ std::string experimentTable(const ExperimentResult& r) {
            " seeds per planner\n\n";
     out += "| planner | goal reached | runs with arm contact | arm contact time (s), mean | runs with EE collision "
            "| EE min clearance (m): min / mean | time to goal (s): median (min–max) | executed path (m), reached runs: median (min–max) "
-           "| hand turn (rad): max | replans: mean (max) | plan time (ms): median | valid plans |\n";
-    out += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+           "| executed smoothness, reached runs: median (min–max) | hand turn (rad): max | replans: mean (max) "
+           "| plan time (ms): median | valid plans |\n";
+    out += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     std::vector<std::string> planners;
     for (const auto& run : r.runs) {
       if (run.scene == scene && std::find(planners.begin(), planners.end(), run.planner) == planners.end())
@@ -103,7 +114,8 @@ std::string experimentTable(const ExperimentResult& r) {
         row += orDash(*std::min_element(a.clearance.begin(), a.clearance.end()), "%.3f") + " / " +
                orDash(util::mean(a.clearance), "%.3f") + " | ";
       }
-      row += range(a.time_to_goal, "%.1f") + " | " + range(a.length_reached, "%.2f") + " | ";
+      row += range(a.time_to_goal, "%.1f") + " | " + range(a.length_reached, "%.2f") + " | " +
+             range(a.smoothness_reached, "%.2f") + " | ";
       row += (ok > 0 ? util::format("%.2f", a.max_turn) : std::string("–")) + " | ";
       if (a.replans.empty()) {
         row += "– | ";
@@ -122,7 +134,7 @@ std::string experimentTable(const ExperimentResult& r) {
 std::string experimentRunsCsv(const ExperimentResult& r) {
   std::string out =
       "scene,planner,query,seed,start_x,start_y,start_z,goal_x,goal_y,goal_z,reached,stop_reason,arm_collision_steps,"
-      "ee_collision_steps,ee_min_clearance_m,time_to_goal_s,path_length_m,final_goal_distance_m,max_tracking_error_m,"
+      "ee_collision_steps,ee_min_clearance_m,time_to_goal_s,path_length_m,executed_smoothness,final_goal_distance_m,max_tracking_error_m,"
       "max_orientation_error_rad,max_turn_rad,replans,plans,valid_plans,failed_plans,projected_starts,median_plan_time_ms,sim_time_s,wall_time_s,sim_wall_ratio,"
       "error\n";
   const auto num = [](double v) { return std::isfinite(v) ? util::format(",%.6g", v) : std::string(","); };
@@ -133,7 +145,7 @@ std::string experimentRunsCsv(const ExperimentResult& r) {
     for (int i = 0; i < 3; ++i) row += num(run.goal.position[i]);
     row += std::string(",") + (x.reached ? "1" : "0") + "," + sim::toString(x.stop_reason) + "," + std::to_string(x.arm_collisions) + "," +
            std::to_string(x.ee_collisions);
-    row += num(x.ee_min_clearance) + num(x.time_to_goal_s) + num(x.path_length_m) +
+    row += num(x.ee_min_clearance) + num(x.time_to_goal_s) + num(x.path_length_m) + num(executedSmoothness(x)) +
            num(x.final_goal_distance_m) + num(x.max_tracking_error_m) + num(x.max_orientation_error_rad) + num(x.max_turn_rad);
     row += "," + std::to_string(x.replans) + "," + std::to_string(run.planner_stats.plans) + "," +
            std::to_string(run.planner_stats.valid_plans) + "," + std::to_string(run.planner_stats.failed_plans) + "," +
@@ -214,8 +226,10 @@ std::string sectionMarkdown(const ExperimentResult& r, const std::vector<std::st
         "; classic planners (OMPL, position space, FCL validity checker) " + util::format("%g", o.planner.classic_time_s) +
         " s per plan (RRT* optimises path length for all of it, the others stop at their first solution" +
         (o.planner.keep_prm_roadmap ? "; PRM keeps its roadmap between plans" : "") +
-        (o.planner.simplify ? "; paths shortcut" : "; paths not simplified") +
-        "), their paths resampled at " + util::format("%g", o.executor.speed_mps) + " m/s; m = " +
+        "; the -simplified ones' paths through OMPL's PathSimplifier (" + planner::toString(o.planner.simplifier) +
+        "), the others' as planned), their paths resampled at " + util::format("%g", o.executor.speed_mps) + " m/s; every planner keeps " +
+        util::format("%g", 100 * o.planner.margin_m) +
+        " cm of clearance around the end-effector point (the classic planners' validity checker, DDP's best of n); m = " +
         std::to_string(o.executor.track_states) + " states tracked per plan; the hand " +
         (o.executor.track_orientation ? "follows the planned orientation" : "holds a fixed orientation") + "; obstacles " +
         (o.model.solid_obstacles ? "solid (the robot is stopped by them)" : "ghosts (contacts counted, no forces)") +
@@ -235,8 +249,10 @@ std::string sectionMarkdown(const ExperimentResult& r, const std::vector<std::st
   md += "\n" + experimentTable(r);
   md += "Columns: *arm contact* = control steps (1 ms) in which any robot geom touches an obstacle; *EE collision* = the "
         "end-effector point (sphere) inside an obstacle; *EE min clearance* = its smallest signed distance to the "
-        "obstacles over the run; times are simulated; *valid plans* = plans whose path the planner's own collision check "
-        "(point end effector) finds valid. Every run: `data/closed_loop_runs.csv`, with executed paths "
+        "obstacles over the run; times are simulated; *executed smoothness* = geometry::smoothness of the executed TCP path "
+        "(sum of squared second differences of the path resampled every 1 cm over the squared step, about the sum of "
+        "the squared turning angles; 0 for a straight line); *valid plans* = plans whose path the planner's own "
+        "collision check (point end effector, with the margin) finds valid. Every run: `data/closed_loop_runs.csv`, with executed paths "
         "`data/closed_loop_runs.json`.\n\n";
   for (const auto& f : path_figures) {
     const std::string name = fs::path(f).filename().string();

@@ -9,11 +9,8 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/PathSimplifier.h>
 
 #include "ompl_ddp/geometry/path.h"
-#include "ompl_ddp/planner/planner_factory.h"
-#include "ompl_ddp/planner/scene_validity.h"
 #include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/planner/state_space.h"
 
@@ -45,16 +42,23 @@ bool shrinksHorizon(const RunPlannerOptions& o) { return o.min_horizon > 0 && o.
 
 }  // namespace
 
+std::vector<std::string> simplifiedNames() {
+  std::vector<std::string> out;
+  for (const auto& n : planner::classicPlannerNames()) out.push_back(planner::simplifiedName(n));
+  return out;
+}
+
 std::vector<std::string> runPlannerNames() {
   std::vector<std::string> all = strategyNames();
   all.insert(all.end(), planner::classicPlannerNames().begin(), planner::classicPlannerNames().end());
+  for (const auto& n : simplifiedNames()) all.push_back(n);
   return all;
 }
 
 std::string canonicalRunPlanner(const std::string& name) {
   std::string n = name;
   if (planner::isDdpPlanner(n)) n = n.substr(4);
-  if (n == "RRT*") n = "RRTstar";
+  if (n.rfind("RRT*", 0) == 0) n = "RRTstar" + n.substr(4);
   const auto all = runPlannerNames();
   if (std::find(all.begin(), all.end(), n) == all.end())
     throw std::invalid_argument("unknown planner \"" + name + "\" (known: " + joined(all) + ")");
@@ -76,7 +80,10 @@ std::vector<std::string> parseRunPlannerList(const std::string& list) {
     if (item == "classic" || item == "all") {
       for (const auto& n : planner::classicPlannerNames()) add(n);
     }
-    if (item != "ddp" && item != "classic" && item != "all") add(canonicalRunPlanner(item));
+    if (item == "simplified" || item == "all") {
+      for (const auto& n : simplifiedNames()) add(n);
+    }
+    if (item != "ddp" && item != "classic" && item != "simplified" && item != "all") add(canonicalRunPlanner(item));
     begin = end + 1;
   }
   return out;
@@ -87,15 +94,19 @@ bool isDiffusionRunPlanner(const std::string& name) {
   return std::find(strategies.begin(), strategies.end(), name) != strategies.end();
 }
 
+bool isSimplifiedRunPlanner(const std::string& name) {
+  const auto names = simplifiedNames();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
 sampling::SamplerOptions loopSamplerOptions() { return sampling::samplerPreset("loop").options; }
 
 void validate(const RunPlannerOptions& o) {
   sampling::validate(o.sampler);
   if (!(std::isfinite(o.classic_time_s) && o.classic_time_s > 0.0))
     throw std::invalid_argument("RunPlannerOptions: classic_time_s = " + std::to_string(o.classic_time_s) + " must be > 0");
-  if (!(std::isfinite(o.planning_margin_m) && o.planning_margin_m >= 0.0))
-    throw std::invalid_argument("RunPlannerOptions: planning_margin_m = " + std::to_string(o.planning_margin_m) +
-                                " must be >= 0");
+  if (!(std::isfinite(o.margin_m) && o.margin_m >= 0.0))
+    throw std::invalid_argument("RunPlannerOptions: margin_m = " + std::to_string(o.margin_m) + " must be >= 0");
   if (o.max_plans < 1)
     throw std::invalid_argument("RunPlannerOptions: max_plans = " + std::to_string(o.max_plans) + " must be >= 1");
   if (o.stall_plans < 0)
@@ -118,7 +129,9 @@ void validate(const RunPlannerOptions& o) {
 
 struct RunPlanner::Impl {
   std::string name;
+  std::string classic;  // the OMPL planner of a classic name ("RRTConnect" for "RRTConnect-simplified")
   bool diffusion{false};
+  bool simplified{false};
   scene::Scene scene;
   RunPlannerOptions options;
   RunPlannerStats stats;
@@ -127,7 +140,7 @@ struct RunPlanner::Impl {
   // DDP
   std::shared_ptr<const sampling::DiffusionSampler> sampler;
   // classic
-  std::shared_ptr<const scene::CollisionWorld> world;
+  std::shared_ptr<const scene::CollisionWorld> world;  // the scene's, grown by the margin
   ob::SpaceInformationPtr si;
   std::shared_ptr<ob::OptimizationObjective> objective;
   ob::PlannerPtr prm;  // kept across plans when keep_prm_roadmap
@@ -145,31 +158,29 @@ RunPlanner::RunPlanner(const std::string& name, const scene::Scene& scene,
   Impl& m = *impl_;
   m.name = canonicalRunPlanner(name);
   m.diffusion = isDiffusionRunPlanner(m.name);
+  m.simplified = isSimplifiedRunPlanner(m.name);
+  m.classic = m.simplified ? m.name.substr(0, m.name.size() - planner::simplifiedName("").size()) : m.name;
   m.options = options;
-  // The planners' own collision model: the scene, its end effector grown by the margin.
+  m.options.sampler.margin = options.margin_m;
   m.scene = scene;
-  m.scene.end_effector_radius += options.planning_margin_m;
   if (m.diffusion) {
     if (!sampler) throw std::invalid_argument("planner " + m.name + " needs the diffusion models (no sampler given)");
     m.options.sampler.strategy = sampling::strategyFromString(m.name);
     sampler->models().forStrategy(m.options.sampler.strategy);  // throws naming the missing model
     if (sampler->world().scene().geometryHash() != scene.geometryHash())
       throw std::invalid_argument("planner " + m.name + ": the sampler's world is not scene '" + scene.name + "'");
-    if (options.planning_margin_m > 0.0) {
-      sampler = std::make_shared<const sampling::DiffusionSampler>(std::make_shared<const scene::CollisionWorld>(m.scene),
-                                                                   sampler->models());
-    }
     m.sampler = std::move(sampler);
     return;
   }
-  m.world = std::make_shared<const scene::CollisionWorld>(m.scene);
+  const auto world = std::make_shared<const scene::CollisionWorld>(m.scene);
+  m.world = planner::withMargin(world, options.margin_m);
   m.si = std::make_shared<ob::SpaceInformation>(planner::makePositionSpace(m.scene));
-  planner::useScene(m.si, m.world);
+  planner::useScene(m.si, world, options.margin_m);
   m.si->setup();
   m.objective = std::make_shared<ob::PathLengthOptimizationObjective>(m.si);
   // Threshold 0 is never met by a path length: RRT* optimises for the whole budget. An
   // infinite one is met by any path: PRM stops at its first solution, as RRT and RRTConnect do.
-  m.objective->setCostThreshold(m.name == "RRTstar" ? ob::Cost(0.0) : m.objective->infiniteCost());
+  m.objective->setCostThreshold(m.classic == "RRTstar" ? ob::Cost(0.0) : m.objective->infiniteCost());
 }
 
 RunPlanner::~RunPlanner() = default;
@@ -229,11 +240,12 @@ sim::PlanResponse RunPlanner::Impl::planDiffusion(const sim::PlanRequest& reques
   return r;
 }
 
-ob::PlannerPtr RunPlanner::Impl::makeClassic() const { return planner::makePlanner(name, si); }
+ob::PlannerPtr RunPlanner::Impl::makeClassic() const { return planner::makePlanner(classic, si); }
 
 // The measured TCP may lie a little outside the workspace or, after a contact, inside an
-// obstacle; OMPL refuses such a start. Move it to the nearest point that is valid (clamped
-// into the workspace, then out along the obstacle's surface normal by 2 mm).
+// obstacle or within the margin; OMPL refuses such a start. Move it to the nearest point that
+// is valid (clamped into the workspace, then out along the obstacle's surface normal to 2 mm
+// beyond the margin).
 bool RunPlanner::Impl::projectIntoFreeSpace(Eigen::Vector3d& p) const {
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(1e-4);
   for (int attempt = 0; attempt < 4 && !world->isValid(p); ++attempt) {
@@ -242,7 +254,7 @@ bool RunPlanner::Impl::projectIntoFreeSpace(Eigen::Vector3d& p) const {
     if (d.distance > 0) continue;
     Eigen::Vector3d out = d.nearest_point - p;
     if (out.norm() < 1e-9) out = Eigen::Vector3d::UnitZ();  // on the surface: up
-    p = d.nearest_point + (scene.end_effector_radius + 2e-3) * out.normalized();
+    p = d.nearest_point + (world->scene().end_effector_radius + 2e-3) * out.normalized();
   }
   return world->isValid(p);
 }
@@ -269,7 +281,7 @@ sim::PlanResponse RunPlanner::Impl::planClassic(const sim::PlanRequest& request)
   pdef->setOptimizationObjective(objective);
 
   ob::PlannerPtr p;
-  if (name == "PRM" && options.keep_prm_roadmap) {
+  if (classic == "PRM" && options.keep_prm_roadmap) {
     if (!prm) prm = makeClassic();
     p = prm;
   } else {
@@ -283,7 +295,7 @@ sim::PlanResponse RunPlanner::Impl::planClassic(const sim::PlanRequest& request)
     return r;
   }
   auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
-  if (options.simplify) og::PathSimplifier(si).simplifyMax(path);
+  if (simplified) planner::simplifyPath(path, options.simplifier, pdef->getGoal(), objective);
   ++stats.valid_plans;
   if (projected) r.path.emplace_back(request.from.position);
   for (const geometry::Pose& pose : planner::toPath(path)) r.path.push_back(pose);

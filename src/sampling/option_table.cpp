@@ -30,6 +30,8 @@ const std::vector<SamplerParameter> kParameters{
      "w_ee of the end-effector cost guidance; default = the strategy's"},
     {"cost_weight_collision", &Options::cost_weight_collision, 0.0, 0.0001, 1e6, "w_c of the collision cost guidance (strategy cg)"},
     {"collision_margin", &Options::collision_margin, 0.0, 0.001, 1.0, "clearance (m) below which the collision cost acts"},
+    {"margin", &Options::margin, 0.0, 0.001, 1.0,
+     "best of n: clearance (m) a valid path keeps at every state and segment; DdpPlanner checks with its SpaceInformation (planner::useScene's margin, which ddp bench sets to this)"},
     {"retime", &Options::retime, 0, 0, 0,
      "spread the free states evenly in arc length along the sampled path (its geometry unchanged); off = the model's own timing"},
     {"prefer_short", &Options::prefer_short, 0, 0, 0,

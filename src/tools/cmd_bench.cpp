@@ -1,5 +1,6 @@
 // ddp bench: DDP against RRT, RRT*, PRM and RRTConnect (and the diffusion-seeded RRT* and PRM)
-// through ompl::tools::Benchmark; logs for ompl_benchmark_statistics and a markdown summary.
+// through ompl::tools::Benchmark, one clearance margin for all, every path raw and simplified;
+// a log for ompl_benchmark_statistics and a markdown summary.
 #include <cstdio>
 #include <fstream>
 
@@ -18,7 +19,11 @@ namespace {
 void addBench(CLI::App& app) {
   struct Options {
     std::string scene, models, planners = "all", out, table, paths, seed_strategy = "cg";
+    std::string simplifier = planner::toString(planner::kDefaultSimplifier);
     std::vector<std::string> queries;
+    int crossing_queries = 0;
+    std::uint64_t query_seed = 1;
+    bool same_orientation = false;
     double time = 2.0;
     int runs = 5;
     double seed_ratio = 0.5, seed_spread = 0.01;
@@ -36,8 +41,19 @@ void addBench(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--time", opt->time, "Seconds per run")->check(positiveNumber())->capture_default_str();
   cmd->add_option("--runs", opt->runs, "Runs per planner and query")->check(positiveNumber())->capture_default_str();
-  cmd->add_option("--out", opt->out, "Benchmark log; with several queries FILE.<query>.log each")->required();
-  cmd->add_option("--query", opt->queries, "Only this query of the scene (repeatable; default: all)");
+  cmd->add_option("--out", opt->out, "Benchmark log: one experiment, every query's runs (run property query)")->required();
+  CLI::Option* named = cmd->add_option("--query", opt->queries, "Only this query of the scene (repeatable; default: all)");
+  cmd->add_option("--queries", opt->crossing_queries,
+                  "N random crossing queries instead of the scene's, drawn as ddp eval draws them (start and goal keep the margin)")
+      ->check(numberIn(1, 10000))
+      ->excludes(named);
+  cmd->add_option("--query-seed", opt->query_seed, "Seed of the crossing queries")->capture_default_str();
+  cmd->add_flag("--same-orientation", opt->same_orientation,
+                "Crossing queries at the scene's default orientation (default: every second with random orientations, as ddp eval)");
+  cmd->add_option("--simplifier", opt->simplifier,
+                  "How every solution path is simplified after its run: max (PathSimplifier::simplifyMax) or shortcut")
+      ->check(CLI::IsMember({"max", "shortcut"}))
+      ->capture_default_str();
   cmd->add_option("--table", opt->table, "Also write the markdown summary to this file");
   cmd->add_option("--paths", opt->paths, "Also write every run's solution path as JSON (for `ddp view --bench`)");
   cmd->add_option("--seed-strategy", opt->seed_strategy, "DDP strategy of the seeded planners' batch")->capture_default_str();
@@ -53,7 +69,9 @@ void addBench(CLI::App& app) {
   cmd->add_option("--ompl-seed", opt->ompl_seed, "Seed of OMPL's random generator (0 = OMPL chooses)")->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "No progress lines");
   cmd->add_flag("--verbose", opt->verbose, "OMPL's informational messages");
+  opt->flags.options.margin = planner::kDefaultMargin;
   opt->flags.add(*cmd, false);
+  cmd->get_option("--margin")->check(numberIn(0, 1));
   cmd->callback([opt]() {
     if (opt->ompl_seed > 0) ompl::RNG::setSeed(opt->ompl_seed);
     ompl::msg::setLogLevel(opt->verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
@@ -71,10 +89,15 @@ void addBench(CLI::App& app) {
       throw UsageError(std::string("--seed-strategy: ") + e.what());
     }
     o.queries = opt->queries;
+    o.crossing_queries = opt->crossing_queries;
+    o.query_seed = opt->query_seed;
+    o.vary_orientation = !opt->same_orientation;
+    o.simplifier = planner::simplifierFromString(opt->simplifier);
     o.time = opt->time;
     o.runs = opt->runs;
     o.out = opt->out;
     o.sampler = opt->flags.resolve();
+    o.margin = o.sampler.margin;
     o.mix.ratio = opt->seed_ratio;
     o.mix.spread = opt->seed_spread;
     o.anytime = !opt->first_solution;
@@ -84,7 +107,7 @@ void addBench(CLI::App& app) {
     const bench::OmplBenchResult r = bench::runOmplBenchmark(o);
     const std::string table = bench::formatBenchTable(r);
     std::printf("%s", table.c_str());
-    for (const auto& log : r.logs) std::fprintf(stderr, "wrote %s\n", log.c_str());
+    std::fprintf(stderr, "wrote %s\n", r.log.c_str());
     if (!opt->table.empty()) {
       std::ofstream f(opt->table);
       f << table;

@@ -41,8 +41,7 @@ struct LoopFlags {
   int track_states = 64;
   int min_horizon = run::RunPlannerOptions{}.min_horizon;
   int max_plans = 50;
-  double margin = 0.0;
-  bool simplify = false;
+  std::string simplifier = planner::toString(planner::kDefaultSimplifier);
   bool fresh_roadmap = false;
   bool ghost = false;
   bool track_orientation = false;  ///< the command's default, set before add()
@@ -64,11 +63,10 @@ struct LoopFlags {
     cmd.add_option("--max-plans", max_plans, "Plans per run; then the run stops (stop reason plan_budget)")
         ->check(positiveNumber())
         ->capture_default_str();
-    cmd.add_option("--planning-margin", margin,
-                   "Extra clearance (m) the planners keep: their end-effector sphere grows by this much")
-        ->check(nonNegativeNumber())
+    cmd.add_option("--simplifier", simplifier,
+                   "How the -simplified planners simplify their paths: max (PathSimplifier::simplifyMax) or shortcut")
+        ->check(CLI::IsMember({"max", "shortcut"}))
         ->capture_default_str();
-    cmd.add_flag("--simplify", simplify, "Shortcut the classic planners' paths (OMPL's PathSimplifier)");
     cmd.add_flag("--fresh-roadmap", fresh_roadmap, "PRM builds a new roadmap every plan (default: keeps it)");
     cmd.add_flag("--ghost-obstacles", ghost, "Obstacles exert no force (contacts are still counted)");
     cmd.add_flag("--track-orientation,!--fixed-orientation", track_orientation,
@@ -88,8 +86,7 @@ struct LoopFlags {
     po.classic_time_s = plan_time;
     po.max_plans = max_plans;
     po.min_horizon = min_horizon;
-    po.planning_margin_m = margin;
-    po.simplify = simplify;
+    po.simplifier = planner::simplifierFromString(simplifier);
     po.keep_prm_roadmap = !fresh_roadmap;
     mo.solid_obstacles = !ghost;
   }
@@ -101,6 +98,16 @@ std::string plannerName(const std::string& name, const char* flag) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string(flag) + ": " + e.what());
   }
+}
+
+// The loop's sampler flags: the preset "loop" and the one margin of every planner (--margin,
+// the option table's flag, bounded here so that its message names it).
+void addLoopSamplerFlags(CLI::App& cmd, SamplerFlags& flags, std::uint64_t seed) {
+  flags.options = run::loopSamplerOptions();
+  flags.options.seed = seed;
+  flags.options.margin = planner::kDefaultMargin;
+  flags.add(cmd, false);
+  cmd.get_option("--margin")->check(numberIn(0, 1));
 }
 
 struct RunFlags {
@@ -146,6 +153,7 @@ void executeRun(RunFlags& opt) {
   eo.path_decimation = opt.path_decimation;
   start.orientation = goal.orientation = eo.orientation;
   po.sampler = opt.flags.resolve();
+  po.margin_m = po.sampler.margin;
 
   std::shared_ptr<const sampling::DiffusionSampler> sampler;
   if (run::isDiffusionRunPlanner(planner)) {
@@ -176,7 +184,8 @@ void addRun(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "Execute one start/goal task on the simulated Panda in the receding-horizon loop");
   cmd->add_option("--scene", opt->scene, "Scene file (YAML)")->required();
   cmd->add_option("--planner", opt->planner,
-                  "cfg-dense, cfg-sparse, cg, cfg-dense+cg, cfg-sparse+cg (DDP) or RRT, RRTstar, PRM, RRTConnect")
+                  "cfg-dense, cfg-sparse, cg, cfg-dense+cg, cfg-sparse+cg (DDP), RRT, RRTstar, PRM, RRTConnect, or one of "
+                  "those four with -simplified (its paths through OMPL's PathSimplifier)")
       ->required();
   cmd->add_option("--models", opt->models, "Directory with dense.ckpt and sparse.ckpt (the DDP strategies)");
   opt->query.add(*cmd, "Start position \"x y z\" (the orientation is the experiments' fixed one)", "Goal position \"x y z\"");
@@ -188,8 +197,7 @@ void addRun(CLI::App& app) {
       ->check(positiveNumber())
       ->capture_default_str();
   opt->loop.add(*cmd);
-  opt->flags.options = run::loopSamplerOptions();
-  opt->flags.add(*cmd, false);
+  addLoopSamplerFlags(*cmd, opt->flags, run::loopSamplerOptions().seed);
   cmd->callback([opt]() { executeRun(*opt); });
 }
 
@@ -197,7 +205,7 @@ void addExperiment(CLI::App& app) {
   struct Options {
     run::ExperimentOptions experiment;
     std::string planners{"all"};
-    std::string frame_planners{"cfg-dense+cg,RRTConnect"};
+    std::string frame_planners{"cfg-dense,RRTConnect-simplified"};
     std::string out{"docs"};
     std::string python{"/usr/bin/python3"};
     std::string plot_script{util::packageDataFile("plot_runs.py")};
@@ -214,7 +222,7 @@ void addExperiment(CLI::App& app) {
   cmd->add_option("--scenes", e.scenes, "Scenes, comma-separated")->delimiter(',')->capture_default_str();
   cmd->add_option("--models-root", e.models_root, "Directory with <scene>/dense.ckpt and <scene>/sparse.ckpt")
       ->capture_default_str();
-  cmd->add_option("--planners", opt->planners, "Comma-separated planners, or ddp, classic, all")->capture_default_str();
+  cmd->add_option("--planners", opt->planners, "Comma-separated planners, or ddp, classic, simplified, all")->capture_default_str();
   cmd->add_option("--pairs", e.pairs, "Start/goal pairs per scene: its queries, then crossing pairs")->capture_default_str();
   cmd->add_option("--seeds", e.seeds, "Runs per pair and planner (seeds --seed, --seed + 1, ...)")->capture_default_str();
   cmd->add_option("--query-seed", e.query_seed, "Seed of the crossing pairs")->capture_default_str();
@@ -227,9 +235,7 @@ void addExperiment(CLI::App& app) {
   cmd->add_flag("--no-figures", opt->no_figures, "No path figures (frames are still rendered)");
   cmd->add_flag("--quiet", opt->quiet, "No progress bar");
   opt->loop.add(*cmd);
-  opt->flags.options = run::loopSamplerOptions();
-  opt->flags.options.seed = 1;
-  opt->flags.add(*cmd, false);
+  addLoopSamplerFlags(*cmd, opt->flags, 1);
   cmd->callback([opt, cmd]() {
     auto& e = opt->experiment;
     try {
@@ -247,6 +253,7 @@ void addExperiment(CLI::App& app) {
     }
     opt->loop.apply(e.executor, e.planner, e.model);
     e.planner.sampler = opt->flags.resolve();
+    e.planner.margin_m = e.planner.sampler.margin;
     e.seed = e.planner.sampler.seed;
     e.device = opt->flags.device;
     e.progress = !opt->quiet;

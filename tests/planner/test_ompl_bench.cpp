@@ -1,15 +1,21 @@
-// `ddp bench`: its logs load into OMPL's ompl_benchmark_statistics database, its summary
-// names every planner, and its planner list is checked.
+// `ddp bench`: its log loads into OMPL's ompl_benchmark_statistics database, its summary names
+// every planner's raw and simplified paths, every path is simplified and timed, every planner
+// keeps the margin, crossing queries, and its arguments are checked.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
+
+#include <ompl/util/RandomNumbers.h>
 
 #include "../support/run.h"
 #include "../support/tiny_model.h"
 #include "ompl_ddp/bench/ompl_bench.h"
 #include "ompl_ddp/planner/planner_factory.h"
 #include "ompl_ddp/planner/state_space.h"
+#include "ompl_ddp/sampling/quality.h"
+#include "ompl_ddp/util/format.h"
+#include "ompl_ddp/util/statistics.h"
 
 using namespace ompl_ddp;
 using ompl_ddp::testing::runCommand;
@@ -63,76 +69,198 @@ TEST(PlannerFactory, MakesEveryPlannerByItsNameAndRefusesWhatItCannotMake) {
   EXPECT_NE(planner::makePlanner("RRT", si), nullptr) << "classic planners need none";
 }
 
-TEST(OmplBench, LogsLoadIntoOmplBenchmarkStatisticsWithEveryPlannersRuns) {
+TEST(OmplBench, TheLogLoadsIntoOmplBenchmarkStatisticsAsOneExperimentWithTheQueryOfEachRun) {
   TempDir dir("ompl_bench");
   const std::string log = dir.file("bench.log");
   const std::string command = std::string(DDP_EXE) + " bench --scene " + tinyModels().scene + " --models " + tinyModels().dir +
                               " --planners cfg-dense,RRTConnect,RRTstar,RRTstar-seeded,PRM-seeded --query across"
                               " --query across_diagonal --time 0.25 --runs 2 --horizon 32 --samples 4 --steps 10 --quiet"
-                              " --out " + log + " --table " + dir.file("table.md");
+                              " --margin 0.01 --out " + log + " --table " + dir.file("table.md");
   const auto r = runCommand(command);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  // Two queries: one log each.
-  const std::string across = dir.file("bench.across.log");
-  const std::string diagonal = dir.file("bench.across_diagonal.log");
-  ASSERT_TRUE(std::filesystem::exists(across)) << r.output;
-  ASSERT_TRUE(std::filesystem::exists(diagonal)) << r.output;
+  ASSERT_TRUE(std::filesystem::exists(log)) << r.output;
   for (const std::string planner : {"ddp-cfg-dense", "RRTConnect", "RRTstar", "RRTstar-seeded", "PRM-seeded"}) {
     EXPECT_NE(r.output.find("| " + planner + " |"), std::string::npos) << planner << " missing from the table:\n" << r.output;
+    EXPECT_NE(r.output.find("| " + planner + "-simplified |"), std::string::npos) << planner << "-simplified missing:\n"
+                                                                                    << r.output;
   }
   EXPECT_EQ(readFile(dir.file("table.md")).find("| planner |") != std::string::npos, true);
+  EXPECT_NE(r.output.find("margin 0.01 m"), std::string::npos) << r.output;
 
   const std::string db = dir.file("bench.db");
-  const auto stats = runCommand(std::string(PYTHON3) + " " + OMPL_BENCHMARK_STATISTICS + " " + across + " " + diagonal + " -d " + db);
+  const auto stats = runCommand(std::string(PYTHON3) + " " + OMPL_BENCHMARK_STATISTICS + " " + log + " -d " + db);
   ASSERT_EQ(stats.exit_code, 0) << stats.output;
   EXPECT_EQ(stats.output.find("Traceback"), std::string::npos) << stats.output;
   EXPECT_EQ(stats.output.find("rror"), std::string::npos) << stats.output;
 
-  // Query the database as Planner Arena would: runs per planner, and our own columns.
+  // Query the database as Planner Arena would: runs per planner and query, and our own columns.
   const std::string query = dir.file("query.py");
   {
     std::ofstream py(query);
     py << "import sqlite3, sys\n"
           "c = sqlite3.connect(sys.argv[1])\n"
           "print('experiments', c.execute('select count(*) from experiments').fetchone()[0])\n"
-          "for name, n, solved in c.execute('select p.name, count(*), sum(r.solved) from runs r join plannerConfigs p "
-          "on r.plannerid = p.id group by p.name order by p.name'):\n"
-          "    print('planner', name, n, solved)\n"
+          "for name, q, n in c.execute('select p.name, r.query, count(*) from runs r join plannerConfigs p "
+          "on r.plannerid = p.id group by p.name, r.query order by p.name, r.query'):\n"
+          "    print('planner', name, 'query', q, 'runs', n)\n"
           "cols = [x[1] for x in c.execute('pragma table_info(runs)')]\n"
-          "for col in ['denoise_time', 'valid_samples', 'first_solution_time', 'min_clearance', 'translational_length']:\n"
+          "for col in ['denoise_time', 'valid_samples', 'first_solution_time', 'min_clearance', 'translational_length',\n"
+          "            'length_ratio', 'simplification_time', 'simplified_solution_length', 'simplified_translational_length',\n"
+          "            'simplified_min_clearance', 'simplified_path_smoothness', 'time_with_simplification']:\n"
           "    print('column', col, col in cols)\n"
           "print('progress', c.execute('select count(*) from progress').fetchone()[0] > 0)\n"
-          "print('queries', ','.join(sorted(q for (q,) in c.execute('select query from experiments'))))\n";
+          "print('queries', c.execute('select queries from experiments').fetchone()[0])\n"
+          "print('margin', c.execute('select margin from experiments').fetchone()[0])\n";
   }
   const auto q = runCommand(std::string(PYTHON3) + " " + query + " " + db);
   ASSERT_EQ(q.exit_code, 0) << q.output;
-  EXPECT_NE(q.output.find("experiments 2"), std::string::npos) << q.output;
+  EXPECT_NE(q.output.find("experiments 1"), std::string::npos) << q.output;
   for (const std::string planner : {"ddp-cfg-dense", "RRTConnect", "RRTstar", "RRTstar-seeded", "PRM-seeded"}) {
-    // Two queries x two runs.
-    EXPECT_NE(q.output.find("planner geometric_" + planner + " 4 "), std::string::npos) << planner << "\n" << q.output;
+    for (const std::string index : {"0", "1"}) {
+      EXPECT_NE(q.output.find("planner geometric_" + planner + " query " + index + " runs 2"), std::string::npos)
+          << planner << "\n" << q.output;
+    }
   }
-  for (const std::string col : {"denoise_time", "valid_samples", "first_solution_time", "min_clearance", "translational_length"}) {
+  for (const std::string col : {"denoise_time", "valid_samples", "first_solution_time", "min_clearance", "translational_length",
+                                "length_ratio", "simplification_time", "simplified_solution_length",
+                                "simplified_translational_length", "simplified_min_clearance", "simplified_path_smoothness",
+                                "time_with_simplification"}) {
     EXPECT_NE(q.output.find("column " + col + " True"), std::string::npos) << q.output;
   }
   EXPECT_NE(q.output.find("progress True"), std::string::npos) << q.output;
-  EXPECT_NE(q.output.find("queries across,across_diagonal"), std::string::npos) << q.output;
+  EXPECT_NE(q.output.find("queries across, across_diagonal"), std::string::npos) << q.output;
+  EXPECT_NE(q.output.find("margin 0.01"), std::string::npos) << q.output;
+}
+
+// Every run's path is also simplified, in the same run: RRT's paths are measurably longer than
+// their simplified copies, and the simplification's time is counted in the simplified path's.
+TEST(OmplBench, EverySolutionIsSimplifiedAndTheSimplificationIsTimed) {
+  TempDir dir("ompl_bench_simplify");
+  ompl::RNG::setSeed(5);
+  bench::OmplBenchOptions o;
+  o.scene_file = tinyModels().scene;
+  o.planners = {"RRT"};
+  o.queries = {"across"};
+  o.time = 0.5;
+  o.runs = 4;
+  o.margin = 0.0;
+  o.out = dir.file("bench.log");
+  o.progress = false;
+  for (const planner::Simplifier simplifier : {planner::Simplifier::Max, planner::Simplifier::Shortcut}) {
+    o.simplifier = simplifier;
+    const bench::OmplBenchResult r = bench::runOmplBenchmark(o);
+    ASSERT_EQ(r.runs.size(), 4u);
+    std::vector<double> gain;
+    for (const bench::RunRecord& run : r.runs) {
+      ASSERT_TRUE(run.solved);
+      EXPECT_TRUE(run.raw.valid);
+      EXPECT_TRUE(run.simplified.valid);
+      EXPECT_LE(run.simplified.length, run.raw.length + 1e-9);
+      EXPECT_GT(run.simplify_time, 0.0);
+      EXPECT_LT(run.simplify_time, 0.5);
+      EXPECT_LT(run.simplified.smoothness, run.raw.smoothness);
+      gain.push_back(run.raw.length / run.simplified.length);
+    }
+    EXPECT_GT(util::median(gain), 1.1) << "RRT's raw paths are the longer: " << planner::toString(simplifier);
+    const std::string log = readFile(o.out);
+    for (const char* key : {"simplification time REAL", "simplified translational length REAL", "time with simplification REAL"})
+      EXPECT_NE(log.find(key), std::string::npos) << key;
+    // The simplified row's time is the run's plus the simplification's.
+    const std::string table = bench::formatBenchTable(r);
+    std::vector<double> ready;
+    for (const bench::RunRecord& run : r.runs) ready.push_back(run.time + run.simplify_time);
+    EXPECT_NE(table.find("| RRT-simplified | 4/4 | — | " + util::format("%.3g", util::median(ready)) + " |"), std::string::npos)
+        << table;
+  }
+}
+
+// One margin for every planner: no state of any path a planner returns, raw or simplified,
+// comes closer to an obstacle than it, nor the path between states (checked every 5 mm).
+TEST(OmplBench, EveryPlannerKeepsTheMargin) {
+  TempDir dir("ompl_bench_margin");
+  ompl::RNG::setSeed(3);
+  bench::OmplBenchOptions o;
+  o.scene_file = tinyModels().scene;
+  o.model_dir = tinyModels().dir;
+  o.planners = planner::parsePlannerList("cg,cfg-dense,classic,seeded");
+  o.queries = {"across"};
+  o.time = 0.3;
+  o.runs = 1;
+  o.margin = 0.025;
+  o.sampler.horizon = 32;
+  o.sampler.samples = 4;
+  o.sampler.steps = 10;
+  o.out = dir.file("bench.log");
+  o.progress = false;
+  const bench::OmplBenchResult r = bench::runOmplBenchmark(o);
+  const scene::CollisionWorld world(scene::loadScene(o.scene_file));
+  int solved = 0;
+  for (const bench::RunRecord& run : r.runs) {
+    if (!run.solved) continue;
+    ++solved;
+    for (const bench::PathFigures* f : {&run.raw, &run.simplified}) {
+      ASSERT_FALSE(f->path.empty()) << run.planner;
+      EXPECT_TRUE(f->valid) << run.planner;
+      for (const auto& pose : f->path) EXPECT_GE(world.clearance(pose.position).distance, o.margin) << run.planner;
+      EXPECT_GE(f->min_clearance, o.margin - 1e-6) << run.planner;
+    }
+  }
+  EXPECT_GE(solved, 6) << "the classic and seeded planners solve the across query";
+}
+
+// --queries N: N crossing queries, drawn as ddp eval draws them in the world of the margin.
+TEST(OmplBench, CrossingQueriesAreDrawnInTheWorldOfTheMargin) {
+  TempDir dir("ompl_bench_queries");
+  bench::OmplBenchOptions o;
+  o.scene_file = tinyModels().scene;
+  o.planners = {"RRTConnect"};
+  o.crossing_queries = 3;
+  o.query_seed = 5;
+  o.time = 0.3;
+  o.runs = 2;
+  o.margin = 0.03;
+  o.out = dir.file("bench.log");
+  o.progress = false;
+  const bench::OmplBenchResult r = bench::runOmplBenchmark(o);
+  const auto world = std::make_shared<const scene::CollisionWorld>(scene::loadScene(o.scene_file));
+  const auto drawn = sampling::crossingQueries(*planner::withMargin(world, o.margin), 3, 5, true);
+  ASSERT_EQ(r.queries.size(), 3u);
+  ASSERT_EQ(r.runs.size(), 6u);
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    const bench::RunRecord& run = r.runs[i];
+    EXPECT_EQ(run.query_index, static_cast<int>(i / 2)) << "runs of one query follow each other";
+    const scene::Query& q = drawn[static_cast<std::size_t>(run.query_index)];
+    EXPECT_EQ(run.query, q.name);
+    ASSERT_TRUE(run.solved);
+    EXPECT_LT((run.raw.path.front().position - q.start.position).norm(), 1e-9);
+    EXPECT_LT((run.raw.path.back().position - q.goal.position).norm(), 1e-9);
+    EXPECT_GT(world->clearance(q.start.position).distance, o.margin);
+    EXPECT_GT(world->clearance(q.goal.position).distance, o.margin);
+    EXPECT_GT(run.shortest, 0.0);
+    EXPECT_GE(run.raw.length, run.shortest * 0.999);
+  }
+  EXPECT_NE(bench::formatBenchTable(r).find("3 crossing queries (query seed 5"), std::string::npos);
 }
 
 TEST(OmplBench, UnusableArgumentsAreRefusedWithTheirFlag) {
   const std::string base = std::string(DDP_EXE) + " bench --scene " + tinyModels().scene + " --out /tmp/never.log --quiet";
-  auto r = runCommand(base + " --planners RRT,foo");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("--planners: unknown planner \"foo\""), std::string::npos) << r.output;
-  r = runCommand(base + " --planners cfg-dense");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("model directory"), std::string::npos) << r.output;
-  r = runCommand(base + " --planners RRT --query nowhere");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("nowhere"), std::string::npos) << r.output;
-  r = runCommand(base + " --planners RRT --seed-ratio 2");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("--seed-ratio: must be in [0, 1], got 2"), std::string::npos) << r.output;
-  r = runCommand(base + " --planners RRT --time 0");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("--time: must be > 0"), std::string::npos) << r.output;
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases = {
+      {"--planners RRT,foo", "--planners: unknown planner \"foo\""},
+      {"--planners cfg-dense", "model directory"},
+      {"--planners RRT --query nowhere", "nowhere"},
+      {"--planners RRT --seed-ratio 2", "--seed-ratio: must be in [0, 1], got 2"},
+      {"--planners RRT --time 0", "--time: must be > 0"},
+      {"--planners RRT --margin -1", "--margin: must be in [0, 1], got -1"},
+      {"--planners RRT --queries 0", "--queries: must be in [1, 10000], got 0"},
+      {"--planners RRT --queries 3 --query across", "--query excludes --queries"},
+      {"--planners RRT --simplifier smooth", "--simplifier: smooth not in {max,shortcut}"},
+  };
+  for (const Case& c : cases) {
+    const auto r = runCommand(base + " " + c.args);
+    EXPECT_EQ(r.exit_code, 1) << c.args;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+  }
 }

@@ -93,3 +93,42 @@ TEST(SceneValidity, MotionValidatorAgreesWithADenseCheckOfTheSegment) {
   EXPECT_GT(free_segments, 20);
   EXPECT_GT(blocked, 20);
 }
+
+// useScene's margin: a state closer than it to an obstacle is invalid, a motion passing closer
+// is refused, clearance() stays the true distance; a negative margin is refused.
+TEST(SceneValidity, AMarginMakesStatesAndMotionsCloserThanItInvalid) {
+  const auto& f = plannerFixture();
+  auto ss = makeSetup();
+  const auto& si = ss->getSpaceInformation();
+  planner::useScene(si, f.world, 0.03);
+  si->setup();
+  const auto* checker = si->getStateValidityChecker().get();
+  const auto near = stateAt(si, {0.4, 0.0, 0.47});  // 2 cm above the box
+  const auto far = stateAt(si, {0.4, 0.0, 0.49});   // 4 cm above it
+  EXPECT_FALSE(si->isValid(near.get()));
+  EXPECT_TRUE(si->isValid(far.get()));
+  EXPECT_NEAR(checker->clearance(near.get()), 0.02, 1e-9) << "clearance() is the true distance";
+  double d = 0;
+  EXPECT_FALSE(checker->isValid(near.get(), d));
+  EXPECT_NEAR(d, 0.02, 1e-9);
+  EXPECT_TRUE(checker->isValid(far.get(), d));
+  EXPECT_NEAR(d, 0.04, 1e-9);
+  const auto high_a = stateAt(si, {0.4, -0.2, 0.50}), high_b = stateAt(si, {0.4, 0.0, 0.50});
+  EXPECT_TRUE(si->checkMotion(high_a.get(), high_b.get())) << "5 cm from the box all along";
+  // From 4 cm beside the box's side face (y = -0.14, z = 0.44) to 4 cm above its top: the
+  // segment passes its edge (y = -0.1, z = 0.45) at 1.3 cm.
+  const auto side = stateAt(si, {0.4, -0.14, 0.44}), top = stateAt(si, {0.4, -0.06, 0.49});
+  ASSERT_TRUE(si->isValid(side.get()));
+  ASSERT_TRUE(si->isValid(top.get()));
+  EXPECT_FALSE(si->checkMotion(side.get(), top.get())) << "the segment passes the edge closer than the margin";
+  planner::useScene(si, f.world, 0.0);
+  EXPECT_TRUE(si->checkMotion(side.get(), top.get())) << "without the margin it is free";
+  EXPECT_THROW(planner::useScene(si, f.world, -0.01), std::invalid_argument);
+  EXPECT_THROW(planner::useScene(si, f.world, std::nan("")), std::invalid_argument);
+  try {
+    planner::withMargin(f.world, -1);
+    FAIL() << "a negative margin was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("margin must be >= 0 m, got -1"), std::string::npos) << e.what();
+  }
+}

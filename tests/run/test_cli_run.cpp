@@ -52,12 +52,30 @@ TEST(CliRun, BadInputIsRefusedNamingTheFlag) {
       {"--planner RRT --query across --start \"0.4 -0.2 0.35\"", "--start excludes --query"},
       {"--planner cfg-dense --query across", "--models DIR is needed"},
       {"--planner RRT --query across --time-limit 0", "--time-limit: must be > 0, got 0"},
-      {"--planner RRT --query across --planning-margin -1", "--planning-margin: must be >= 0, got -1"},
+      {"--planner RRT --query across --margin -1", "--margin: must be in [0, 1], got -1"},
+      {"--planner RRT --query across --simplifier smooth", "--simplifier: smooth not in {max,shortcut}"},
+      {"--planner RRTConnect-smoothed --query across", "unknown planner \"RRTConnect-smoothed\""},
       {"--planner RRT --query across --reach fly", "--reach: fly not in {place,move}"},
       {"--planner RRT --query across --frame-count 0", "--frame-count: must be > 0"},
   };
   for (const Case& c : cases) {
     const auto r = runCommand(ddpRun(c.args));
+    EXPECT_EQ(r.exit_code, 1) << c.args;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
+TEST(CliExperiment, BadMarginsAndPlannersAreRefusedNamingTheFlag) {
+  const std::string base = std::string(DDP_EXE) + " experiment --scene-dir " + sourcePath("config/scenes") + " --quiet --no-figures";
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases = {
+      {"--planners RRTConnect-simplified --margin -0.01", "--margin: must be in [0, 1], got -0.01"},
+      {"--planners RRTConnect-smoothed", "--planners: unknown planner \"RRTConnect-smoothed\""},
+  };
+  for (const Case& c : cases) {
+    const auto r = runCommand(base + " " + c.args);
     EXPECT_EQ(r.exit_code, 1) << c.args;
     EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
   }

@@ -1,10 +1,13 @@
 // The planners of the closed loop as executor callbacks: names, classic paths that are valid
-// and end at the goal, the planning margin, and the diffusion strategies with the tiny models.
+// and end at the goal, the margin every planner keeps, the simplified planners, and the
+// diffusion strategies with the tiny models.
 #include <gtest/gtest.h>
 
 #include <ompl/util/RandomNumbers.h>
 
 #include "../support/tiny_model.h"
+#include "ompl_ddp/geometry/path.h"
+#include "ompl_ddp/planner/scene_validity.h"
 #include "ompl_ddp/sampling/sampler.h"
 #include "ompl_ddp/scene/world.h"
 #include "ompl_ddp/run/run_planners.h"
@@ -51,6 +54,12 @@ TEST(RunPlannerNames, AliasesAndGroupsAreCanonicalAndUnknownNamesAreRefused) {
   EXPECT_EQ(canonicalRunPlanner("RRT*"), "RRTstar");
   EXPECT_EQ(canonicalRunPlanner("ddp-cfg-dense+cg"), "cfg-dense+cg");
   EXPECT_EQ(parseRunPlannerList("classic"), (std::vector<std::string>{"RRT", "RRTstar", "PRM", "RRTConnect"}));
+  EXPECT_EQ(parseRunPlannerList("simplified"),
+            (std::vector<std::string>{"RRT-simplified", "RRTstar-simplified", "PRM-simplified", "RRTConnect-simplified"}));
+  EXPECT_EQ(canonicalRunPlanner("RRT*-simplified"), "RRTstar-simplified");
+  EXPECT_TRUE(isSimplifiedRunPlanner("PRM-simplified"));
+  EXPECT_FALSE(isSimplifiedRunPlanner("PRM"));
+  EXPECT_EQ(runPlannerNames().size(), 13u);
   EXPECT_EQ(parseRunPlannerList("ddp").size(), 5u);
   EXPECT_EQ(parseRunPlannerList("all"), runPlannerNames());
   EXPECT_EQ(parseRunPlannerList("PRM,cg,PRM"), (std::vector<std::string>{"PRM", "cg"}));
@@ -84,19 +93,64 @@ TEST(RunPlanner, ClassicPathsStartAtTheTcpEndAtTheGoalAndAreCollisionFree) {
   }
 }
 
-TEST(RunPlanner, APlanningMarginKeepsClassicPathsThatFarFromTheObstacles) {
+// One margin for every planner: no state of a classic path (raw or simplified) comes closer
+// than it, nor any segment; a DDP plan is the sampler's best of n under the same margin.
+TEST(RunPlanner, EveryPlannerKeepsTheMargin) {
   const scene::Scene scene = scn1();
-  const scene::CollisionWorld world(scene);
+  const auto world = std::make_shared<const scene::CollisionWorld>(scene);
   RunPlannerOptions options;
   options.classic_time_s = 0.2;
-  options.planning_margin_m = 0.04;
-  RunPlanner planner("RRTConnect", scene, nullptr, options);
+  options.margin_m = 0.04;
+  const auto padded = planner::withMargin(world, options.margin_m);
+  for (const std::string& name : parseRunPlannerList("classic,simplified")) {
+    RunPlanner planner(name, scene, nullptr, options);
+    const PlanResponse r = planner.plan(across(scene));
+    ASSERT_GE(r.path.size(), 2u) << name;
+    // Every state keeps the margin (the start and goal of "across" are 0.1 m from the box).
+    EXPECT_GE(minClearance(*world, r.path), options.margin_m - 1e-9) << name;
+    for (std::size_t i = 0; i + 1 < r.path.size(); ++i)
+      EXPECT_TRUE(padded->segmentFree(r.path[i].position, r.path[i + 1].position)) << name << " segment " << i;
+  }
+  RunPlannerOptions ddp = smallDiffusion(4, 4);
+  ddp.margin_m = 0.02;
+  const auto sampler = tinySampler(scene);
+  RunPlanner planner("cfg-dense", scene, sampler, ddp);
   const PlanResponse r = planner.plan(across(scene));
-  ASSERT_GE(r.path.size(), 2u);
-  // Every state keeps the margin (the start and goal of "across" are 0.1 m from the box).
-  EXPECT_GE(minClearance(world, r.path), 0.04 - 1e-6);
-  options.planning_margin_m = -0.01;
+  sampling::SamplerOptions so = ddp.sampler;
+  so.strategy = sampling::Strategy::CfgDense;
+  so.seed = 0;
+  so.margin = 0.02;
+  const sampling::SampleResult expected = sampler->sample(across(scene).from, across(scene).goal, so);
+  ASSERT_GE(expected.best, 0);
+  const auto& best = expected.paths[static_cast<std::size_t>(expected.best)];
+  ASSERT_EQ(r.path.size(), best.size());
+  for (std::size_t i = 0; i < best.size(); ++i) EXPECT_LT((r.path[i].position - best[i].position).norm(), 1e-9) << i;
+  const bool valid = expected.metrics[static_cast<std::size_t>(expected.best)].valid;
+  EXPECT_EQ(planner.stats().valid_plans, valid ? 1 : 0);
+  if (valid) {
+    EXPECT_GT(minClearance(*world, r.path), 0.02);
+  }
+  options.margin_m = -0.01;
   EXPECT_THROW(RunPlanner("RRTConnect", scene, nullptr, options), std::invalid_argument);
+}
+
+// The "-simplified" planners are the classic ones with their paths through PathSimplifier:
+// RRT's paths get much shorter.
+TEST(RunPlanner, SimplifiedPlannersShortenTheClassicPaths) {
+  const scene::Scene scene = scn1();
+  RunPlannerOptions options;
+  options.classic_time_s = 0.2;
+  RunPlanner raw("RRT", scene, nullptr, options);
+  RunPlanner simplified("RRT-simplified", scene, nullptr, options);
+  EXPECT_EQ(simplified.name(), "RRT-simplified");
+  EXPECT_FALSE(simplified.isDiffusion());
+  double raw_length = 0, simplified_length = 0;
+  for (int k = 0; k < 3; ++k) {
+    raw_length += geometry::pathLength(raw.plan(across(scene)).path);
+    simplified_length += geometry::pathLength(simplified.plan(across(scene)).path);
+  }
+  EXPECT_LT(simplified_length, 0.85 * raw_length);
+  EXPECT_EQ(simplified.stats().valid_plans, 3);
 }
 
 TEST(RunPlanner, TheBudgetOfPlansRefusesFurtherCalls) {
@@ -144,6 +198,7 @@ TEST(RunPlanner, TheLoopTakesTheValidPathOfHighestReturnAndShrinksItsHorizonByDe
     sampling::SamplerOptions so = options.sampler;
     so.strategy = sampling::Strategy::CfgDense;
     so.seed = seed * 1000;  // the seed of a run's first plan
+    so.margin = options.margin_m;
     byReturn = sampler->sample(request.from, request.goal, so);
     so.prefer_short = true;
     const sampling::SampleResult shortest = sampler->sample(request.from, request.goal, so);

@@ -1,13 +1,16 @@
 // The planners the tools make by name, in one place: DDP with each of its strategies, OMPL's
-// RRT, RRT*, PRM and RRTConnect, and RRT* and PRM seeded with diffusion paths. `ddp bench`
-// benchmarks them; `ddp run` executes the classic ones on the simulated robot.
+// RRT, RRT*, PRM and RRTConnect, and RRT* and PRM seeded with diffusion paths; and the path
+// simplification their users run after solving. `ddp bench` benchmarks them (every path raw
+// and simplified); `ddp run` executes the classic ones on the simulated robot.
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <ompl/base/Planner.h>
+#include <ompl/geometric/PathGeometric.h>
 
 #include "ompl_ddp/planner/state_samplers.h"
 #include "ompl_ddp/sampling/sampler.h"
@@ -40,6 +43,35 @@ bool isAnytime(const std::string& name);
 /// around names are ignored; duplicates are dropped, the order is kept. Throws
 /// std::invalid_argument naming an unknown entry and listing the known names, or for an empty list.
 std::vector<std::string> parsePlannerList(const std::string& list);
+
+/// How a solution path is simplified after solving, with OMPL's PathSimplifier.
+enum class Simplifier {
+  /// Shortcutting only: reduceVertices, collapseCloseVertices and shortcutPath, repeated while
+  /// they shorten the path (at most 5 rounds); the path stays a polyline with corners.
+  Shortcut,
+  /// PathSimplifier::simplifyMax: the shortcutting above and B-spline smoothing of the corners,
+  /// what SimpleSetup::simplifySolution() does.
+  Max,
+};
+/// "shortcut", "max".
+const char* toString(Simplifier s);
+/// Throws std::invalid_argument naming the entry and the known names.
+Simplifier simplifierFromString(const std::string& name);
+/// By name; reading an unknown name throws like simplifierFromString.
+void to_json(nlohmann::json& j, Simplifier s);
+void from_json(const nlohmann::json& j, Simplifier& s);
+/// The simplifier `ddp bench` and the "-simplified" run planners use unless told otherwise
+/// (chosen by measurement: docs/PLANNER.md, "Simplification").
+inline constexpr Simplifier kDefaultSimplifier = Simplifier::Max;
+
+/// Simplifies `path` in place, keeping it valid under its SpaceInformation's checkers; `goal`
+/// and `objective` (either may be null) are PathSimplifier's (a goal region lets it move the
+/// path's end within the region; the objective decides which shortcuts are improvements).
+/// Returns the seconds it took.
+double simplifyPath(ompl::geometric::PathGeometric& path, Simplifier simplifier, const ompl::base::GoalPtr& goal = nullptr,
+                    const ompl::base::OptimizationObjectivePtr& objective = nullptr);
+/// The name of a planner's simplified paths in tables and run-planner lists: "RRTConnect-simplified".
+std::string simplifiedName(const std::string& planner);
 
 /// What the DDP and the seeded planners are made with.
 struct PlannerModels {

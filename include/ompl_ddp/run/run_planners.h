@@ -1,14 +1,17 @@
 // The planners of the closed-loop runs, as executor callbacks: the five DDP strategies (the
 // diffusion sampler, h = 128 states, best of n = 5, positions only) and OMPL's RRT, RRT*, PRM
 // and RRTConnect (planner::makePlanner) in the scene's position space with the FCL validity
-// checker.
+// checker, each also as "<name>-simplified" (its paths through OMPL's PathSimplifier). One
+// clearance margin for all of them.
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "ompl_ddp/planner/planner_factory.h"
 #include "ompl_ddp/planner/sampler_parameters.h"
+#include "ompl_ddp/planner/scene_validity.h"
 #include "ompl_ddp/sampling/sampler.h"
 #include "ompl_ddp/scene/scene.h"
 #include "ompl_ddp/sim/executor.h"
@@ -17,17 +20,22 @@
 namespace ompl_ddp::run {
 
 /// Canonical names: the five strategies (cfg-dense, cfg-sparse, cg, cfg-dense+cg,
-/// cfg-sparse+cg) and planner::classicPlannerNames() (RRT, RRTstar, PRM, RRTConnect).
+/// cfg-sparse+cg), planner::classicPlannerNames() (RRT, RRTstar, PRM, RRTConnect) and the
+/// same four simplified (RRT-simplified, ..., planner::simplifiedName).
 std::vector<std::string> runPlannerNames();
-/// A canonical name for `name`: the canonical ones, "ddp-<strategy>" and "RRT*" are accepted.
-/// Throws std::invalid_argument naming the entry and listing the known names.
+/// A canonical name for `name`: the canonical ones, "ddp-<strategy>" and "RRT*" (also
+/// "RRT*-simplified") are accepted. Throws std::invalid_argument naming the entry and listing
+/// the known names.
 std::string canonicalRunPlanner(const std::string& name);
-/// Comma-separated names as planner::parsePlannerList takes them (groups "ddp", "classic",
-/// "all"), in canonical run names; duplicates dropped, order kept. Throws like
-/// canonicalRunPlanner, also for the seeded planners, which do not run here.
+/// Comma-separated names as planner::parsePlannerList takes them (groups "ddp", "classic" (the
+/// four as they plan), "simplified" (the four simplified), "all"), in canonical run names;
+/// duplicates dropped, order kept. Throws like canonicalRunPlanner, also for the seeded
+/// planners, which do not run here.
 std::vector<std::string> parseRunPlannerList(const std::string& list);
 /// True for the five DDP strategies (canonical name).
 bool isDiffusionRunPlanner(const std::string& name);
+/// True for the classic planners' "-simplified" names.
+bool isSimplifiedRunPlanner(const std::string& name);
 
 /// The sampler preset "loop" (sampling/option_table.h): the defaults of RunPlannerOptions, `ddp
 /// run` and `ddp experiment`. Why it differs from the sampler's defaults: docs/SAMPLING.md,
@@ -48,14 +56,15 @@ struct RunPlannerOptions {
   /// PRM keeps its roadmap from plan to plan (it is a multi-query planner); false builds a new
   /// roadmap every plan.
   bool keep_prm_roadmap{true};
-  /// Shortcut the classic planners' paths (OMPL's PathSimplifier) before tracking them.
-  bool simplify{false};
-  /// Extra clearance (m) the planners plan with: their collision world's end-effector sphere
-  /// grows by this much (classic planners: validity checker and motion validator; DDP: the
-  /// validity used in best-of-n and the collision cost). 0 = the scene's own model, the point
-  /// (or sphere) end effector; the arm around it is wider (the hand is 6 cm thick), so paths
-  /// that graze an obstacle make the arm touch it.
-  double planning_margin_m{0.0};
+  /// How the "-simplified" planners simplify their paths before they are tracked (its time
+  /// counted in the plan's).
+  planner::Simplifier simplifier{planner::kDefaultSimplifier};
+  /// The clearance (m, >= 0) every planner keeps from the obstacles: the classic planners'
+  /// validity checker and motion validator require it (planner::useScene), and a DDP path is
+  /// valid in best of n only with it (it replaces sampler.margin). The end effector is a point
+  /// (or the scene's sphere); the arm around it is wider (the hand is 6 cm thick), so paths
+  /// that graze an obstacle make the arm touch it. Default: planner::kDefaultMargin.
+  double margin_m{planner::kDefaultMargin};
   /// Plans per run (>= 1). After that every call returns no path, so the executor stops (after
   /// ExecutorOptions::max_planner_failures calls); why a budget is needed: docs/SIM.md,
   /// "The plan budget".
@@ -82,9 +91,9 @@ void validate(const RunPlannerOptions& options);
 /// What a planner did over a run.
 struct RunPlannerStats {
   int plans{0};
-  /// Plans whose path is valid by the scene's FCL world (point or sphere end effector): for
-  /// DDP the chosen path of the batch (sampling::PathMetrics::valid), for classic planners an
-  /// exact solution.
+  /// Plans whose path is valid by the scene's FCL world (point or sphere end effector) with the
+  /// margin: for DDP the chosen path of the batch (sampling::PathMetrics::valid), for classic
+  /// planners an exact solution.
   int valid_plans{0};
   int failed_plans{0};  ///< no path returned (classic planner without exact solution)
   /// Classic planners: plans from a measured TCP outside the workspace or in collision, which
@@ -101,7 +110,7 @@ struct RunPlannerStats {
 /// measured TCP pose to the goal pose in SE(3); the classic ones plan in the scene's position
 /// space (planner::makePositionSpace) and turn the hand from the measured orientation to the
 /// goal's in proportion to the distance travelled.
-OMPL_DDP_JSON_FIELDS(RunPlannerOptions, sampler, classic_time_s, keep_prm_roadmap, simplify, planning_margin_m, max_plans,
+OMPL_DDP_JSON_FIELDS(RunPlannerOptions, sampler, classic_time_s, keep_prm_roadmap, simplifier, margin_m, max_plans,
                      stall_plans, stall_distance_m, min_horizon)
 OMPL_DDP_JSON_FIELDS(RunPlannerStats, plans, valid_plans, failed_plans, projected_starts, refused_calls, stalled,
                      budget_exhausted)

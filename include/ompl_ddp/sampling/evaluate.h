@@ -11,8 +11,10 @@
 namespace ompl_ddp::sampling {
 
 struct PathMetrics {
-  bool valid{false};           ///< every state in the workspace and free, every segment free, ends at the goal
-  bool states_free{false};     ///< every state collision-free (segments not checked)
+  /// Every state in the workspace and free, every segment free, ends at the goal; "free" = more
+  /// than the margin from every obstacle (evaluatePath's `margin`; 0 = collision-free).
+  bool valid{false};
+  bool states_free{false};     ///< every state free (segments not checked)
   double min_clearance{0};     ///< over the states (metres, negative = penetration)
   double dense_return{0};      ///< scaled: discounted dense return / returnScale(states)
   double goal_gap{0};          ///< distance from the last free (not pinned) state to the goal
@@ -24,13 +26,20 @@ struct PathMetrics {
   bool retimed{false};  ///< the path was re-timed (not when re-timing would have made it invalid)
   double length{0};            ///< translational, metres
   double smoothness{0};        ///< geometry::smoothness
-  int first_collision{-1};     ///< index of the first colliding state or segment start, -1 if none
+  int first_collision{-1};     ///< index of the first state or segment start that is not free, -1 if none
 };
 
 /// Scores `path` (its first `start_repeats` states pinned to the start, its last
-/// `goal_repeats` to the goal). An empty path gives the default (invalid) metrics.
+/// `goal_repeats` to the goal). Valid states and segments keep more than `margin` metres from
+/// the obstacles (SamplerOptions::margin; 0 = collision-free); min_clearance and the dense
+/// return are the true ones. An empty path gives the default (invalid) metrics.
 PathMetrics evaluatePath(const geometry::Path& path, const geometry::Pose& start, const geometry::Pose& goal,
-                         const scene::CollisionWorld& world, int start_repeats, int goal_repeats);
+                         const scene::CollisionWorld& world, int start_repeats, int goal_repeats, double margin = 0.0);
+
+/// The straight segment a -> b keeps more than `margin` metres from every obstacle
+/// (CollisionWorld::segmentFree for margin 0; the same covering by free balls, of the clearance
+/// less the margin, above it). Exact up to 0.1 mm.
+bool segmentKeepsMargin(const scene::CollisionWorld& world, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double margin);
 
 /// PathMetrics::goal_gap and start_gap: from the last free state to the goal and from the start
 /// to the first free state (metres; 0 when no state is free).
