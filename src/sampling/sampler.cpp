@@ -308,93 +308,180 @@ int selectBest(const std::vector<PathMetrics>& metrics, bool prefer_short) {
 
 }  // namespace
 
-SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geometry::Pose& goal_in,
-                                      const SamplerOptions& o, const std::function<bool()>& stop) const {
-  validate(o);
-  const auto t_start = std::chrono::steady_clock::now();
-  const model::DiffusionModel& m = models_.forStrategy(o.strategy);
-  const model::ModelInfo& info = m.info();
-  const model::NoiseSchedule& sch = m.schedule();
-  model::DenoiserImpl& net = *m.impl().net;
-  const int D = info.network.state_dim;
-  const torch::Device device = m.impl().device;
-  const bool cfg = o.strategy != Strategy::Cg;
-  const bool collision_cost = o.strategy == Strategy::Cg;
-  const CostWeights weights{endEffectorWeight(o), collision_cost ? o.cost_weight_collision : 0.0,
-                            o.collision_margin};
-  const bool guided = weights.end_effector > 0 || weights.collision > 0;
-  const double c = o.return_condition.value_or(defaultReturnCondition(info.reward));
-  const int n = o.samples;
-  const int L = o.horizon + 1;
-  const auto [start, goal] = onOneHemisphere(start_in, goal_in);
+namespace {
 
-  torch::InferenceMode inference;
-  auto gen = at::detail::createCPUGenerator(o.seed);
-  const Conditioning cond = makeConditioning(info.normalizer.normalize(geometry::toVector(start)),
-                                             info.normalizer.normalize(geometry::toVector(goal)), D, L, o.start_repeats,
-                                             o.goal_repeats);
-  torch::Tensor x = torch::randn({n, D, L}, gen, torch::kFloat32);
-  std::vector<int> steps = sch.stridedSteps(std::min(o.steps, sch.steps()));
-  if (o.start_noise < 1.0) {
-    const int k0 = static_cast<int>(std::lround(o.start_noise * (sch.steps() - 1)));
-    steps = sch.stridedSteps(std::min(o.steps, k0 + 1), k0);
-    const double ab = sch.alphaBar(k0);
-    x = std::sqrt(ab) * straightSegment(cond, o.start_repeats, o.goal_repeats) + std::sqrt(1.0 - ab) * x;
-  }
-  x = applyConditioning(x, cond);
-  // A model with scene input reads the scene at its own last estimate of the paths; none yet.
-  const scene::DistanceGrid* grid = sceneGrid(m);
-  const torch::Tensor grid_tensor = grid ? model::sceneGridTensor(*grid).unsqueeze(0) : torch::Tensor();
-  torch::Tensor scene_features = grid ? torch::zeros({n, info.network.sceneChannels(), L}) : torch::Tensor();
+// Adds the time since it was made to a field of the profile when it goes.
+class Timed {
+public:
+  explicit Timed(double& into) : into_(into), since_(std::chrono::steady_clock::now()) {}
+  ~Timed() { into_ += elapsedMs(since_); }
+  Timed(const Timed&) = delete;
+  Timed& operator=(const Timed&) = delete;
 
-  SampleResult result;
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    if (stop && stop()) {
-      result.stopped = true;
-      result.steps_done = static_cast<int>(i);
-      result.denoise_ms = result.total_ms = elapsedMs(t_start);
-      return result;
+private:
+  double& into_;
+  std::chrono::steady_clock::time_point since_;
+};
+
+// One call of the reverse process: what the steps share (Diffuser's p_sample_loop), and the
+// paths x as they are denoised.
+struct ReverseRun {
+  const SamplerOptions& o;
+  const model::DiffusionModel& m;
+  const model::ModelInfo& info;
+  const model::NoiseSchedule& sch;
+  const scene::CollisionWorld& world;
+  const scene::DistanceGrid* grid;
+  torch::Device device;
+  geometry::Pose start, goal;
+  bool cfg;
+  CostWeights weights;
+  double condition;
+  int n, D, L;
+  at::Generator gen;
+  Conditioning cond;
+  std::vector<int> steps;
+  torch::Tensor x, grid_tensor, scene_features;
+  SampleProfile profile;
+
+  ReverseRun(const SamplerOptions& options, const model::DiffusionModel& model, const scene::CollisionWorld& w,
+             const scene::DistanceGrid* g, const geometry::Pose& start_pose, const geometry::Pose& goal_pose)
+      : o(options),
+        m(model),
+        info(model.info()),
+        sch(model.schedule()),
+        world(w),
+        grid(g),
+        device(model.impl().device),
+        start(start_pose),
+        goal(goal_pose),
+        cfg(options.strategy != Strategy::Cg),
+        weights{endEffectorWeight(options), options.strategy == Strategy::Cg ? options.cost_weight_collision : 0.0,
+                options.collision_margin},
+        condition(options.return_condition.value_or(defaultReturnCondition(model.info().reward))),
+        n(options.samples),
+        D(model.info().network.state_dim),
+        L(options.horizon + 1),
+        gen(at::detail::createCPUGenerator(options.seed)) {
+    Timed t(profile.setup_ms);
+    cond = makeConditioning(info.normalizer.normalize(geometry::toVector(start)), info.normalizer.normalize(geometry::toVector(goal)),
+                            D, L, o.start_repeats, o.goal_repeats);
+    x = torch::randn({n, D, L}, gen, torch::kFloat32);
+    steps = sch.stridedSteps(std::min(o.steps, sch.steps()));
+    if (o.start_noise < 1.0) {
+      const int k0 = static_cast<int>(std::lround(o.start_noise * (sch.steps() - 1)));
+      steps = sch.stridedSteps(std::min(o.steps, k0 + 1), k0);
+      const double ab = sch.alphaBar(k0);
+      x = std::sqrt(ab) * straightSegment(cond, o.start_repeats, o.goal_repeats) + std::sqrt(1.0 - ab) * x;
     }
+    x = applyConditioning(x, cond);
+    // A model with scene input reads the scene at its own last estimate of the paths; none yet.
+    if (grid) {
+      grid_tensor = model::sceneGridTensor(*grid).unsqueeze(0);
+      scene_features = torch::zeros({n, info.network.sceneChannels(), L});
+    }
+  }
+
+  // The network's (guided) prediction at step k, and the scene features of its estimate.
+  torch::Tensor predict(int k, double w, bool want_clean, torch::Tensor& predicted_clean) {
+    torch::Tensor prediction;
+    {
+      Timed t(profile.network_ms);
+      prediction = guidedPrediction(*m.impl().net, device, x, cond.mask, k, condition, w, cfg, scene_features);
+      ++profile.network_passes;
+      profile.network_paths += cfg ? 2 * n : n;
+    }
+    if (want_clean || grid) {
+      Timed t(profile.update_ms);
+      predicted_clean = applyConditioning(predictedClean(sch, info.train.prediction, x, prediction, k), cond);
+    }
+    if (grid) {
+      Timed t(profile.scene_features_ms);
+      scene_features = model::sceneFeatures(grid_tensor, predicted_clean.clamp(-1.0, 1.0), torch::ones({n, 1}),
+                                            info.network.scene_distance_scale);
+    }
+    return prediction;
+  }
+
+  // x from step k to k_prev: the strided update, cost guidance, its noise, the known states.
+  void update(const torch::Tensor& prediction, int k, int k_prev) {
+    double sigma = 0;
+    torch::Tensor mean;
+    {
+      Timed t(profile.update_ms);
+      mean = reverseMean(sch, info.train.prediction, x, prediction, k, k_prev, o.eta, sigma);
+    }
+    if (weights.end_effector > 0 || weights.collision > 0) {
+      Timed t(profile.cost_guidance_ms);
+      mean = costGuidanceStep(mean, info.normalizer, goal, weights, world, static_cast<double>(k - k_prev));
+    }
+    Timed t(profile.update_ms);
+    if (sigma > 0) mean = mean + sigma * torch::randn({n, D, L}, gen, torch::kFloat32);
+    x = applyConditioning(mean, cond);
+  }
+
+  // Denoising step i, with harmonizing (RePaint's resampling, Lugmayr et al. 2022: the step is
+  // taken, noised back to k and taken again, `harmonize` more times, so the free states settle
+  // against the pinned ones) and particle resampling after it.
+  void step(std::size_t i) {
     const int k = steps[i];
     const int k_prev = i + 1 < steps.size() ? steps[i + 1] : -1;
-    // RePaint's resampling (Lugmayr et al. 2022): the step is taken, noised back to k and taken
-    // again, `harmonize` more times, so the free states settle against the pinned ones.
     const int repeats = k_prev >= 0 ? o.harmonize : 0;
     const double w = k < o.guidance_switch * (sch.steps() - 1) ? o.late_guidance_scale : o.guidance_scale;
     // Not after the last two steps: the last adds no noise, so copies made before it would stay copies.
     const bool steer = o.steer > 0 && i + 2 < steps.size();
     torch::Tensor predicted_clean;
     for (int r = 0; r <= repeats; ++r) {
-      const torch::Tensor prediction = guidedPrediction(net, device, x, cond.mask, k, c, w, cfg, scene_features);
-      if ((steer && r == repeats) || grid) {
-        predicted_clean = applyConditioning(predictedClean(sch, info.train.prediction, x, prediction, k), cond);
-      }
-      if (grid) {
-        scene_features = model::sceneFeatures(grid_tensor, predicted_clean.clamp(-1.0, 1.0), torch::ones({n, 1}),
-                                              info.network.scene_distance_scale);
-      }
-      double sigma = 0;
-      torch::Tensor mean = reverseMean(sch, info.train.prediction, x, prediction, k, k_prev, o.eta, sigma);
-      if (guided) mean = costGuidanceStep(mean, info.normalizer, goal, weights, *world_, static_cast<double>(k - k_prev));
-      if (sigma > 0) mean = mean + sigma * torch::randn({n, D, L}, gen, torch::kFloat32);
-      x = applyConditioning(mean, cond);
+      const torch::Tensor prediction = predict(k, w, steer && r == repeats, predicted_clean);
+      update(prediction, k, k_prev);
       if (r < repeats) {
+        Timed t(profile.update_ms);
         const double back = sch.alphaBar(k) / sch.alphaBar(k_prev);
         x = applyConditioning(std::sqrt(back) * x + std::sqrt(1.0 - back) * torch::randn({n, D, L}, gen, torch::kFloat32), cond);
       }
     }
     if (steer) {
-      const torch::Tensor kept = steerSamples(collidingFractions(predicted_clean, info.normalizer, *world_), o.steer, gen);
+      Timed t(profile.steering_ms);
+      const torch::Tensor kept = steerSamples(collidingFractions(predicted_clean, info.normalizer, world), o.steer, gen);
       x = x.index_select(0, kept);
       if (grid) scene_features = scene_features.index_select(0, kept);
     }
+  }
+};
+
+}  // namespace
+
+SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geometry::Pose& goal_in,
+                                      const SamplerOptions& o, const std::function<bool()>& stop) const {
+  validate(o);
+  const auto t_start = std::chrono::steady_clock::now();
+  const model::DiffusionModel& m = models_.forStrategy(o.strategy);
+  const auto [start, goal] = onOneHemisphere(start_in, goal_in);
+  torch::InferenceMode inference;
+  ReverseRun run(o, m, *world_, sceneGrid(m), start, goal);
+  SampleResult result;
+  for (std::size_t i = 0; i < run.steps.size(); ++i) {
+    if (stop && stop()) {
+      result.stopped = true;
+      result.steps_done = static_cast<int>(i);
+      result.denoise_ms = result.total_ms = elapsedMs(t_start);
+      result.profile = run.profile;
+      return result;
+    }
+    run.step(i);
     result.steps_done = static_cast<int>(i + 1);
   }
   result.denoise_ms = elapsedMs(t_start);
-
-  result.paths = decodePaths(x, info.normalizer, start, goal, o.start_repeats, o.goal_repeats);
-  for (auto& path : result.paths) result.metrics.push_back(scorePath(path, start, goal, *world_, o));
-  result.best = selectBest(result.metrics, o.prefer_short);
+  {
+    Timed t(run.profile.decode_ms);
+    result.paths = decodePaths(run.x, m.info().normalizer, start, goal, o.start_repeats, o.goal_repeats);
+  }
+  {
+    Timed t(run.profile.scoring_ms);
+    for (auto& path : result.paths) result.metrics.push_back(scorePath(path, start, goal, *world_, o));
+    result.best = selectBest(result.metrics, o.prefer_short);
+  }
+  result.profile = run.profile;
   result.total_ms = elapsedMs(t_start);
   return result;
 }

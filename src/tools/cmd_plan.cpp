@@ -117,11 +117,27 @@ sampling::SamplerOptions SamplerFlags::resolve() {
 
 namespace {
 
+void printProfile(const sampling::SampleProfile& p, double total_ms) {
+  std::printf("profile: %d network passes (%lld paths through the network), %.1f ms in all\n", p.network_passes,
+              static_cast<long long>(p.network_paths), total_ms);
+  const std::pair<const char*, double> parts[] = {
+      {"network passes", p.network_ms},  {"update, noise, inpainting", p.update_ms}, {"cost guidance (FCL)", p.cost_guidance_ms},
+      {"particle resampling (FCL)", p.steering_ms}, {"scene features", p.scene_features_ms}, {"setup", p.setup_ms},
+      {"decoding", p.decode_ms},          {"scoring, best of n (FCL)", p.scoring_ms}};
+  double known = 0;
+  for (const auto& [name, ms] : parts) {
+    std::printf("  %-28s %7.2f ms  %5.1f %%\n", name, ms, total_ms > 0 ? 100 * ms / total_ms : 0.0);
+    known += ms;
+  }
+  std::printf("  %-28s %7.2f ms  %5.1f %%\n", "other", total_ms - known, total_ms > 0 ? 100 * (total_ms - known) / total_ms : 0.0);
+}
+
 void addPlan(CLI::App& app) {
   struct Options {
     std::string scene, models;
     QueryFlags query;
     bool json = false;
+    bool profile = false;
     SamplerFlags flags;
   };
   auto opt = std::make_shared<Options>();
@@ -129,7 +145,8 @@ void addPlan(CLI::App& app) {
   cmd->add_option("--scene", opt->scene, "Scene file (YAML)")->required();
   cmd->add_option("--models", opt->models, "Directory with dense.ckpt and sparse.ckpt for the scene")->required();
   opt->query.add(*cmd, "Start pose: \"x y z\" or \"x y z qx qy qz qw\"", "Goal pose, same forms");
-  cmd->add_flag("--json", opt->json, "Print one JSON object");
+  cmd->add_flag("--json", opt->json, "Print one JSON object (with the query's profile)");
+  cmd->add_flag("--profile", opt->profile, "Also print where the query's time went");
   opt->flags.add(*cmd);
   cmd->callback([opt]() {
     const scene::Scene scene = scene::loadScene(opt->scene);
@@ -153,6 +170,7 @@ void addPlan(CLI::App& app) {
       j["steps"] = r.steps_done;
       j["horizon"] = so.horizon;
       j["seed"] = so.seed;
+      j["profile"] = r.profile;
       nlohmann::json all = nlohmann::json::array();
       for (std::size_t i = 0; i < r.paths.size(); ++i) {
         nlohmann::json sample = r.metrics[i];
@@ -165,6 +183,7 @@ void addPlan(CLI::App& app) {
       std::printf("%s: %s path of %zu states, length %.3f m, min clearance %.4f m, goal gap %.4f m, %d/%d samples valid, %.0f ms\n",
                   sampling::toString(so.strategy), m.valid ? "valid" : "INVALID", r.paths[0].size(), m.length,
                   m.min_clearance, m.goal_gap, valid, so.samples, r.total_ms);
+      if (opt->profile) printProfile(r.profile, r.total_ms);
     }
   });
 }

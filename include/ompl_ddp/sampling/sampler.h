@@ -75,6 +75,20 @@ void validate(const SamplerOptions& options);
 /// chain, then 1.2".
 std::string guidanceText(const SamplerOptions& options);
 
+/// Where one call's time went (ms) and the network work it took: the profile of a query.
+struct SampleProfile {
+  double setup_ms{0};           ///< conditioning, the initial noise, the scene grid's tensor
+  double network_ms{0};         ///< the network's forward passes (both halves of a guided pass)
+  double update_ms{0};          ///< x̂0, the strided update and its noise, inpainting, re-noising
+  double cost_guidance_ms{0};   ///< FCL distances and the cost's gradient
+  double steering_ms{0};        ///< particle resampling: the predicted paths' collision checks
+  double scene_features_ms{0};  ///< a model with scene input: the grid read at the estimate
+  double decode_ms{0};          ///< the paths out of the tensor
+  double scoring_ms{0};         ///< FCL checks of every path and best of n
+  int network_passes{0};        ///< forward calls
+  std::int64_t network_paths{0};  ///< paths through the network over all passes (2n a guided pass)
+};
+
 struct SampleResult {
   std::vector<geometry::Path> paths;  ///< n paths of T + 1 states, unit quaternions
   std::vector<PathMetrics> metrics;
@@ -83,6 +97,7 @@ struct SampleResult {
   double total_ms{0};         ///< including selection
   int steps_done{0};
   bool stopped{false};        ///< the stop callback ended the reverse process early (paths empty)
+  SampleProfile profile;
 };
 
 /// The dense and sparse models of one scene.
