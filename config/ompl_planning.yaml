@@ -24,7 +24,7 @@ planner_configs:
     start_repeats: 5                    # first states pinned to the start
     goal_repeats: 5                     # last states pinned to the goal
     cost_weight_ee: default             # w_ee of the end-effector cost guidance; default = the strategy's
-    cost_weight_collision: 0.03         # w_c of the collision cost guidance (strategy cg)
+    cost_weight_collision: default      # w_c of the collision cost guidance; default = the strategy's
     collision_margin: 0.03              # clearance (m) below which the collision cost acts
     margin: 0                           # best of n: clearance (m) a valid path keeps at every state and segment; DdpPlanner checks with its SpaceInformation (planner::useScene's margin, which ddp bench sets to this)
     retime: 0                           # spread the free states evenly in arc length along the sampled path (its geometry unchanged); off = the model's own timing

@@ -197,16 +197,19 @@ std::string defaultText(const SamplerParameter& p) {
     return "dense " + number(sampling::defaultReturnCondition(scene::RewardType::Dense)) + ", sparse " +
            number(sampling::defaultReturnCondition(scene::RewardType::Sparse));
   }
-  if (std::string(p.name) == "cost_weight_ee" && !defaults.cost_weight_ee) {
+  // The cost weights: each strategy's that uses the cost.
+  const auto weights = [&](double (*weight)(const Options&)) {
     std::string text;
     for (auto s : sampling::allStrategies()) {
       Options o = defaults;
       o.strategy = s;
-      const double w = sampling::endEffectorWeight(o);
+      const double w = weight(o);
       if (w > 0) text += (text.empty() ? "" : ", ") + std::string(sampling::toString(s)) + " " + number(w);
     }
     return text;
-  }
+  };
+  if (std::string(p.name) == "cost_weight_ee" && !defaults.cost_weight_ee) return weights(sampling::endEffectorWeight);
+  if (std::string(p.name) == "cost_weight_collision" && !defaults.cost_weight_collision) return weights(sampling::collisionWeight);
   if (std::holds_alternative<bool Options::*>(p.field)) return parameterText(defaults, p) == "1" ? "on" : "off";
   if (std::holds_alternative<double Options::*>(p.field)) return number(defaults.*std::get<double Options::*>(p.field));
   return parameterText(defaults, p);

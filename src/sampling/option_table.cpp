@@ -28,7 +28,7 @@ const std::vector<SamplerParameter> kParameters{
     {"goal_repeats", &Options::goal_repeats, 1, 1, 4095, "last states pinned to the goal"},
     {"cost_weight_ee", &Options::cost_weight_ee, 0.0, 0.00001, 1e6,
      "w_ee of the end-effector cost guidance; default = the strategy's"},
-    {"cost_weight_collision", &Options::cost_weight_collision, 0.0, 0.0001, 1e6, "w_c of the collision cost guidance (strategy cg)"},
+    {"cost_weight_collision", &Options::cost_weight_collision, 0.0, 0.0001, 1e6, "w_c of the collision cost guidance; default = the strategy's"},
     {"collision_margin", &Options::collision_margin, 0.0, 0.001, 1.0, "clearance (m) below which the collision cost acts"},
     {"margin", &Options::margin, 0.0, 0.001, 1.0,
      "best of n: clearance (m) a valid path keeps at every state and segment; DdpPlanner checks with its SpaceInformation (planner::useScene's margin, which ddp bench sets to this)"},

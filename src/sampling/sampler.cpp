@@ -79,6 +79,10 @@ scene::RewardType modelFor(Strategy s) {
 
 double defaultReturnCondition(scene::RewardType reward) { return reward == scene::RewardType::Dense ? -0.01 : 0.0; }
 
+double collisionWeight(const SamplerOptions& o) {
+  return o.cost_weight_collision.value_or(o.strategy == Strategy::Cg ? 3e-2 : 0.0);
+}
+
 double endEffectorWeight(const SamplerOptions& o) {
   switch (o.strategy) {
     case Strategy::Cg:
@@ -356,7 +360,7 @@ struct ReverseRun {
         start(start_pose),
         goal(goal_pose),
         cfg(options.strategy != Strategy::Cg),
-        weights{endEffectorWeight(options), options.strategy == Strategy::Cg ? options.cost_weight_collision : 0.0,
+        weights{endEffectorWeight(options), collisionWeight(options),
                 options.collision_margin},
         condition(options.return_condition.value_or(defaultReturnCondition(model.info().reward))),
         n(options.samples),

@@ -271,7 +271,7 @@ TEST(Sampler, TrainedModelDrawsStraighterLinesThanAnUntrainedOne) {
   o.samples = 16;
   o.steps = 50;
   o.cost_weight_ee = 0;
-  o.cost_weight_collision = 0;
+  o.cost_weight_collision = 0.0;
   const auto deviation = [&](const sampling::DiffusionSampler& s) {
     const auto r = s.sample(a, b, o);
     double sum = 0;

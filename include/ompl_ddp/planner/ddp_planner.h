@@ -117,7 +117,8 @@ public:
   /// The weight in use: the strategy's default while none was set (sampling::endEffectorWeight).
   double getCostWeightEndEffector() const { return sampling::endEffectorWeight(options_); }
   void setCostWeightCollision(double w);
-  double getCostWeightCollision() const { return options_.cost_weight_collision; }
+  /// The weight in use: the strategy's default while none was set (sampling::collisionWeight).
+  double getCostWeightCollision() const { return sampling::collisionWeight(options_); }
   void setCollisionMargin(double metres);
   double getCollisionMargin() const { return options_.collision_margin; }
   void setRetime(bool retime);

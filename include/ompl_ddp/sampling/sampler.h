@@ -37,6 +37,9 @@ struct SamplerOptions;
 /// The end-effector cost weight the sampler uses: SamplerOptions::cost_weight_ee, or the
 /// strategy's default when unset (0 for the strategies without the cost).
 double endEffectorWeight(const SamplerOptions& options);
+/// The collision cost weight the sampler uses: SamplerOptions::cost_weight_collision, or the
+/// strategy's default when unset (cg 3e-2, the others 0).
+double collisionWeight(const SamplerOptions& options);
 
 /// The sampler's options. Each field is described, with its range, once: in the option table
 /// (sampling/option_table.cpp; `ddp info --parameters` prints it, docs/SAMPLING.md holds it).
@@ -54,7 +57,7 @@ struct SamplerOptions {
   int start_repeats{5};
   int goal_repeats{5};
   std::optional<double> cost_weight_ee;  ///< unset: the strategy's (endEffectorWeight)
-  double cost_weight_collision{3e-2};
+  std::optional<double> cost_weight_collision;  ///< unset: the strategy's (collisionWeight)
   double collision_margin{0.03};
   double margin{0.0};
   bool retime{false};
