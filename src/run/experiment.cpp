@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -41,6 +42,7 @@ void validate(const ExperimentOptions& o) {
       bad("frame planner \"" + p + "\" is not one of the planners run");
   }
   if (o.pairs < 1 || o.pairs > 1000) bad("pairs = " + std::to_string(o.pairs) + " must be in [1, 1000]");
+  if (!std::isfinite(o.pair_clearance_m)) bad("pair_clearance_m must be finite");
   if (o.seeds < 1 || o.seeds > 1000) bad("seeds = " + std::to_string(o.seeds) + " must be in [1, 1000]");
   if (o.frames.count < 1 || o.frames.columns < 1) bad("frames need count and columns >= 1");
   validate(o.planner);
@@ -59,11 +61,12 @@ std::vector<scene::Query> experimentPairs(const scene::Scene& scene, sim::Simula
   if (missing <= 0) return pairs;
   // crossingQueries draws from one seeded stream: its first k queries are the same for any
   // count >= k, so drawing extra and filtering keeps the pairs stable.
-  const scene::CollisionWorld world(scene);
+  const double clearance = o.pair_clearance_m >= 0.0 ? o.pair_clearance_m : o.planner.margin_m;
+  const auto world = planner::withMargin(std::make_shared<const scene::CollisionWorld>(scene), clearance);
   for (int draw = 8 * missing; static_cast<int>(pairs.size()) < o.pairs; draw *= 2) {
     if (draw > 100000) throw std::runtime_error("scene '" + scene.name + "': too few crossing pairs the arm fits at");
     pairs.resize(o.pairs - missing);
-    for (scene::Query q : sampling::crossingQueries(world, draw, o.query_seed)) {
+    for (scene::Query q : sampling::crossingQueries(*world, draw, o.query_seed)) {
       const geometry::Pose start(q.start.position, o.executor.orientation);
       const geometry::Pose goal(q.goal.position, o.executor.orientation);
       if (!armFitsAt(sim, start, o.executor.reach.ik) || !armFitsAt(sim, goal, o.executor.reach.ik)) continue;

@@ -229,7 +229,9 @@ std::string sectionMarkdown(const ExperimentResult& r, const std::vector<std::st
         "; the -simplified ones' paths through OMPL's PathSimplifier (" + planner::toString(o.planner.simplifier) +
         "), the others' as planned), their paths resampled at " + util::format("%g", o.executor.speed_mps) + " m/s; every planner keeps " +
         util::format("%g", 100 * o.planner.margin_m) +
-        " cm of clearance around the end-effector point (the classic planners' validity checker, DDP's best of n); m = " +
+        " cm of clearance around the end-effector point (the classic planners' validity checker, DDP's best of n), and the "
+        "crossing pairs' start and goal " +
+        util::format("%g", 100 * (o.pair_clearance_m >= 0 ? o.pair_clearance_m : o.planner.margin_m)) + " cm; m = " +
         std::to_string(o.executor.track_states) + " states tracked per plan; the hand " +
         (o.executor.track_orientation ? "follows the planned orientation" : "holds a fixed orientation") + "; obstacles " +
         (o.model.solid_obstacles ? "solid (the robot is stopped by them)" : "ghosts (contacts counted, no forces)") +

@@ -250,11 +250,14 @@ bool RunPlanner::Impl::projectIntoFreeSpace(Eigen::Vector3d& p) const {
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(1e-4);
   for (int attempt = 0; attempt < 4 && !world->isValid(p); ++attempt) {
     p = p.cwiseMax(scene.workspace_min + margin).cwiseMin(scene.workspace_max - margin);
-    const scene::DistanceResult d = world->clearance(p);
-    if (d.distance > 0) continue;
-    Eigen::Vector3d out = d.nearest_point - p;
+    const scene::DistanceResult d = world->pointDistance(p);
+    const double radius = world->scene().end_effector_radius;  // the scene's, grown by the margin
+    if (d.distance > radius) continue;
+    // Away from the surface: towards it from inside an obstacle, away from it outside (a point
+    // within the margin).
+    Eigen::Vector3d out = d.distance < 0 ? Eigen::Vector3d(d.nearest_point - p) : Eigen::Vector3d(p - d.nearest_point);
     if (out.norm() < 1e-9) out = Eigen::Vector3d::UnitZ();  // on the surface: up
-    p = d.nearest_point + (world->scene().end_effector_radius + 2e-3) * out.normalized();
+    p = d.nearest_point + (radius + 2e-3) * out.normalized();
   }
   return world->isValid(p);
 }

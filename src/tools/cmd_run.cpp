@@ -226,6 +226,9 @@ void addExperiment(CLI::App& app) {
   cmd->add_option("--pairs", e.pairs, "Start/goal pairs per scene: its queries, then crossing pairs")->capture_default_str();
   cmd->add_option("--seeds", e.seeds, "Runs per pair and planner (seeds --seed, --seed + 1, ...)")->capture_default_str();
   cmd->add_option("--query-seed", e.query_seed, "Seed of the crossing pairs")->capture_default_str();
+  cmd->add_option("--pair-clearance", e.pair_clearance_m,
+                  "Clearance (m) the crossing pairs' start and goal keep; default: the planners' --margin")
+      ->check(numberIn(0, 1));
   cmd->add_option("--frames-of", opt->frame_planners, "Planners filmed (first pair, first seed, each scene); \"\" for none")
       ->capture_default_str();
   cmd->add_option("--frame-count", e.frames.count, "Frames per sheet")->capture_default_str();

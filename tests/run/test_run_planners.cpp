@@ -134,6 +134,33 @@ TEST(RunPlanner, EveryPlannerKeepsTheMargin) {
   EXPECT_THROW(RunPlanner("RRTConnect", scene, nullptr, options), std::invalid_argument);
 }
 
+// A measured TCP within the margin (or inside an obstacle) is moved out to the margin before the
+// classic planner starts: away from the obstacle on its own side, not through it (scn2's cube is
+// 6 cm wide, less than twice the margin and the step).
+TEST(RunPlanner, AStartWithinTheMarginIsMovedOutOnItsOwnSide) {
+  struct Case {
+    const char* scene;
+    Eigen::Vector3d from;
+  };
+  for (const Case& c : {Case{"scn1", {0.4, -0.11, 0.35}}, Case{"scn1", {0.4, -0.09, 0.35}}, Case{"scn2", {0.4, -0.04, 0.50}}}) {
+    const scene::Scene scene = scene::loadScene(sourcePath(std::string("config/scenes/") + c.scene + ".yaml"));
+    const scene::CollisionWorld world(scene);
+    RunPlannerOptions options;
+    options.classic_time_s = 0.2;
+    options.margin_m = 0.03;
+    RunPlanner planner("RRTConnect", scene, nullptr, options);
+    PlanRequest request = across(scene);
+    request.from.position = c.from;
+    const PlanResponse r = planner.plan(request);
+    ASSERT_GE(r.path.size(), 3u) << c.scene << " " << c.from.transpose();
+    EXPECT_LT((r.path[0].position - c.from).norm(), 1e-12) << "the path begins at the TCP";
+    EXPECT_GE(world.pointDistance(r.path[1].position).distance, 0.03) << c.from.transpose();
+    EXPECT_LT(r.path[1].position.y(), c.from.y() < -0.1 || c.scene == std::string("scn2") ? c.from.y() : -0.1)
+        << "moved out on the side it came from: " << r.path[1].position.transpose();
+    EXPECT_EQ(planner.stats().projected_starts, 1);
+  }
+}
+
 // The "-simplified" planners are the classic ones with their paths through PathSimplifier:
 // RRT's paths get much shorter.
 TEST(RunPlanner, SimplifiedPlannersShortenTheClassicPaths) {

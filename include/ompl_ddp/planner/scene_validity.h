@@ -19,7 +19,7 @@ namespace ompl_ddp::planner {
 /// planner unless told otherwise: the smallest at which simplified RRTConnect paths executed on
 /// the simulated Panda keep the arm off the obstacles (how it was measured: docs/SIM.md, "The
 /// clearance margin").
-inline constexpr double kDefaultMargin = 0.03;
+inline constexpr double kDefaultMargin = 0.035;
 
 /// `world` with the end effector grown by `margin` metres: valid where `world`'s clearance
 /// exceeds the margin, its clearance `world`'s minus the margin. `world` itself for margin 0.

@@ -23,9 +23,13 @@ struct ExperimentOptions {
   std::string models_root{"models"};          ///< holds <scene>/dense.ckpt and <scene>/sparse.ckpt
   std::vector<std::string> planners;          ///< canonical names (parseRunPlannerList)
   /// Start/goal pairs per scene, in [1, 1000]: the scene's queries first, then crossing queries
-  /// (sampling::crossingQueries with query_seed), keeping only those whose start and goal the
-  /// arm reaches (IK) without touching an obstacle.
+  /// (sampling::crossingQueries with query_seed, in the world of pair_clearance_m), keeping only
+  /// those whose start and goal the arm reaches (IK) without touching an obstacle.
   int pairs{3};
+  /// The clearance (m) the crossing pairs' start and goal keep from the obstacles; < 0 (default):
+  /// the planners' margin (planner.margin_m), so that every planner can start and end there. A
+  /// fixed value keeps the pairs the same when the margin changes.
+  double pair_clearance_m{-1.0};
   int seeds{2};                   ///< runs per pair and planner, in [1, 1000]: seeds seed, seed + 1, ...
   std::uint64_t seed{1};
   std::uint64_t query_seed{1};
@@ -45,7 +49,7 @@ struct ExperimentOptions {
   std::string command;  ///< quoted in the document
 };
 
-OMPL_DDP_JSON_FIELDS(ExperimentOptions, scene_dir, scenes, models_root, planners, pairs, seeds, seed, query_seed, planner,
+OMPL_DDP_JSON_FIELDS(ExperimentOptions, scene_dir, scenes, models_root, planners, pairs, pair_clearance_m, seeds, seed, query_seed, planner,
                      executor, model, frame_planners, frames, device, progress, command)
 
 /// Throws std::invalid_argument naming the option.
