@@ -10,6 +10,7 @@
 #include <ompl/util/String.h>
 
 #include "ompl_ddp/util/format.h"
+#include "ompl_ddp/util/named.h"
 #include "ompl_ddp/util/parse.h"
 #include "parameters.h"
 
@@ -225,12 +226,7 @@ std::string flagText(const SamplerParameter& p) {
 
 const std::vector<PlannerParameter>& plannerParameters() { return kPlannerParameters; }
 
-const PlannerParameter& plannerParameter(const std::string& name) {
-  for (const auto& p : kPlannerParameters) {
-    if (name == p.name) return p;
-  }
-  throw std::invalid_argument("no DdpPlanner parameter \"" + name + "\"");
-}
+const PlannerParameter& plannerParameter(const std::string& name) { return util::findNamed(kPlannerParameters, name, "DdpPlanner parameter"); }
 
 std::string parametersMarkdown() {
   std::string out = "| flag | parameter | range | default | meaning |\n| --- | --- | --- | --- | --- |\n";

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "ompl_ddp/util/named.h"
+
 namespace ompl_ddp::sampling {
 
 namespace {
@@ -70,12 +72,7 @@ const std::vector<SamplerPreset> kPresets{
 
 const std::vector<SamplerParameter>& samplerParameters() { return kParameters; }
 
-const SamplerParameter& samplerParameter(const std::string& name) {
-  for (const auto& p : kParameters) {
-    if (name == p.name) return p;
-  }
-  throw std::invalid_argument("no sampler option \"" + name + "\"");
-}
+const SamplerParameter& samplerParameter(const std::string& name) { return util::findNamed(kParameters, name, "sampler option"); }
 
 std::string flagName(const SamplerParameter& parameter) {
   std::string flag = std::string("--") + parameter.name;
@@ -87,13 +84,6 @@ std::string flagName(const SamplerParameter& parameter) {
 
 const std::vector<SamplerPreset>& samplerPresets() { return kPresets; }
 
-const SamplerPreset& samplerPreset(const std::string& name) {
-  std::string known;
-  for (const auto& p : kPresets) {
-    if (name == p.name) return p;
-    known += (known.empty() ? "" : ", ") + std::string(p.name);
-  }
-  throw std::invalid_argument("unknown sampler preset \"" + name + "\" (known: " + known + ")");
-}
+const SamplerPreset& samplerPreset(const std::string& name) { return util::findNamed(kPresets, name, "sampler preset"); }
 
 }  // namespace ompl_ddp::sampling

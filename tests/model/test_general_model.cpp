@@ -17,6 +17,18 @@ using namespace ompl_ddp;
 using ompl_ddp::testing::sourcePath;
 using ompl_ddp::testing::TempDir;
 
+namespace {
+
+data::GenerateOptions fewPaths(std::int64_t paths, int length) {
+  data::GenerateOptions g;
+  g.paths = paths;
+  g.length = length;
+  g.progress = false;
+  return g;
+}
+
+}  // namespace
+
 TEST(SceneFeatures, AreTheGridsInterpolationAtTheEstimatesPositions) {
   const scene::Scene scn1 = scene::loadScene(sourcePath("config/scenes/scn1.yaml"));
   const scene::CollisionWorld world(scn1);
@@ -50,11 +62,7 @@ TEST(SceneFeatures, AreTheGridsInterpolationAtTheEstimatesPositions) {
 // of one scene does not, a model of an empty scene does, and neither in a larger workspace.
 TEST(GeneralModel, TrainsOnManyScenesAndPlansInAnUnseenOne) {
   TempDir dir("general_model");
-  data::GenerateOptions g;
-  g.paths = 600;
-  g.length = 48;
-  g.progress = false;
-  data::writeDataset(data::generateDataset(scene::randomScenes(12, 3), "random:12@3", g), dir.file("many.npz"));
+  data::writeDataset(data::generateDataset(scene::randomScenes(12, 3), "random:12@3", fewPaths(600, 48)), dir.file("many.npz"));
   model::TrainOptions t;
   t.data = dir.file("many.npz");
   t.out = dir.file("general.ckpt");
@@ -123,11 +131,8 @@ TEST(GeneralModel, TrainsOnManyScenesAndPlansInAnUnseenOne) {
 
 TEST(GeneralModel, AModelOfAnEmptySceneMayPlanAnywhereInItsWorkspace) {
   TempDir dir("empty_model");
-  data::GenerateOptions g;
-  g.paths = 200;
-  g.length = 16;
-  g.progress = false;
-  data::writeDataset(data::generateDataset(scene::loadScene(sourcePath("config/scenes/empty.yaml")), g), dir.file("empty.npz"));
+  data::writeDataset(data::generateDataset(scene::loadScene(sourcePath("config/scenes/empty.yaml")), fewPaths(200, 16)),
+                     dir.file("empty.npz"));
   auto t = ompl_ddp::testing::tinyTrainOptions(dir.file("empty.npz"), dir.file("prior.ckpt"), scene::RewardType::Dense, 2);
   model::train(t);
   const auto prior = model::DiffusionModel::load(dir.file("prior.ckpt"));

@@ -99,23 +99,19 @@ void getRequiredField(const nlohmann::json& j, const char* key, T& value) {
 #define OMPL_DDP_JSON_GET_FIELD(field) ::ompl_ddp::util::json_detail::getField(json_, #field, value_.field);
 #define OMPL_DDP_JSON_GET_REQUIRED_FIELD(field) ::ompl_ddp::util::json_detail::getRequiredField(json_, #field, value_.field);
 
-/// to_json and from_json of Type through its fields (see the top of this file).
-#define OMPL_DDP_JSON_FIELDS(Type, ...)                                                       \
+// One reader for both kinds of field list: GET is the macro that reads one field.
+#define OMPL_DDP_JSON_FIELDS_WITH(GET, Type, ...)                                             \
   inline void to_json(nlohmann::json& json_, const Type& value_) {                            \
     json_ = nlohmann::json::object();                                                         \
     NLOHMANN_JSON_EXPAND(NLOHMANN_JSON_PASTE(OMPL_DDP_JSON_PUT_FIELD, __VA_ARGS__))           \
   }                                                                                           \
   inline void from_json(const nlohmann::json& json_, Type& value_) {                          \
-    NLOHMANN_JSON_EXPAND(NLOHMANN_JSON_PASTE(OMPL_DDP_JSON_GET_FIELD, __VA_ARGS__))           \
+    NLOHMANN_JSON_EXPAND(NLOHMANN_JSON_PASTE(GET, __VA_ARGS__))                               \
   }
+
+/// to_json and from_json of Type through its fields (see the top of this file).
+#define OMPL_DDP_JSON_FIELDS(Type, ...) OMPL_DDP_JSON_FIELDS_WITH(OMPL_DDP_JSON_GET_FIELD, Type, __VA_ARGS__)
 
 /// As OMPL_DDP_JSON_FIELDS, but reading throws std::invalid_argument("missing key \"<field>\"")
 /// for a key that is not there.
-#define OMPL_DDP_JSON_REQUIRED_FIELDS(Type, ...)                                              \
-  inline void to_json(nlohmann::json& json_, const Type& value_) {                            \
-    json_ = nlohmann::json::object();                                                         \
-    NLOHMANN_JSON_EXPAND(NLOHMANN_JSON_PASTE(OMPL_DDP_JSON_PUT_FIELD, __VA_ARGS__))           \
-  }                                                                                           \
-  inline void from_json(const nlohmann::json& json_, Type& value_) {                          \
-    NLOHMANN_JSON_EXPAND(NLOHMANN_JSON_PASTE(OMPL_DDP_JSON_GET_REQUIRED_FIELD, __VA_ARGS__))  \
-  }
+#define OMPL_DDP_JSON_REQUIRED_FIELDS(Type, ...) OMPL_DDP_JSON_FIELDS_WITH(OMPL_DDP_JSON_GET_REQUIRED_FIELD, Type, __VA_ARGS__)
