@@ -30,17 +30,18 @@ for scn in scn1 scn2; do
 done
 
 echo
-echo "== 3. compare with OMPL's planners (ompl::tools::Benchmark, 3 runs of 2 s, query 'across')"
+echo "== 3. compare with OMPL's planners as their users run them (ompl::tools::Benchmark: 10 crossing queries x 2 runs of 1 s,"
+echo "      every planner with the 3.5 cm clearance margin, every path also simplified: the -simplified rows)"
 for scn in scn1 scn2; do
-  $ddp bench --quiet --scene config/scenes/$scn.yaml --models models/$scn --query across \
-    --planners cfg-dense,cg,cfg-dense+cg,RRT,RRTstar,PRM,RRTConnect,RRTstar-seeded --time 2 --runs 3 \
+  $ddp bench --quiet --scene config/scenes/$scn.yaml --models models/$scn --queries 10 --query-seed 1 \
+    --planners cfg-dense,cg,RRTConnect,RRTstar,PRM --time 1 --runs 2 \
     --ompl-seed 1 --out $out/$scn-bench.log --table $out/$scn-bench.md
   echo "  log for ompl_benchmark_statistics / Planner Arena: $out/$scn-bench.log"
 done
 
 echo
-echo "== 4. execute on the simulated Panda (Cartesian impedance control, replanning after 64 states, scn1 'across')"
-for planner in cfg-dense RRTConnect; do
+echo "== 4. execute on the simulated Panda (Cartesian impedance control, replanning after 64 states, scn1 'across', 3.5 cm margin)"
+for planner in cfg-dense RRTConnect-simplified; do
   $ddp run --scene config/scenes/scn1.yaml --models models/scn1 --planner $planner --query across --seed 0 \
     --time-limit 30 --log $out/run-$planner.csv --frames $out/run-$planner-frames.png
 done

@@ -153,7 +153,8 @@ std::vector<Eigen::Vector3d> gridPath(const SearchGrid& grid) {
     }
   };
   while (!open.empty()) {
-    const auto [f, u] = open.top();
+    const double f = open.top().first;
+    const int u = open.top().second;
     open.pop();
     if (u == goal) break;
     if (f > dist[static_cast<std::size_t>(u)] + (grid.position(u) - b).norm() + 1e-12) continue;  // stale entry

@@ -42,9 +42,13 @@ TEST(Viewer, OpensInChromiumWithTheCountsOfItsInputsAndNoError) {
                      dir.file("bench.log") + " --paths " + dir.file("bench.json")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto bench = nlohmann::json::parse(ompl_ddp::util::readFile(dir.file("bench.json")));
-  ASSERT_EQ(bench["runs"].size(), 4u);
-  int solved = 0;
-  for (const auto& run : bench["runs"]) solved += run["solved"].get<bool>() ? 1 : 0;
+  ASSERT_EQ(bench["runs"].size(), 8u);  // 2 planners x 2 runs, each path raw and simplified
+  int solved = 0, simplified = 0;
+  for (const auto& run : bench["runs"]) {
+    solved += run["solved"].get<bool>() ? 1 : 0;
+    simplified += run["planner"].get<std::string>().find("-simplified") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(simplified, 4);
   EXPECT_GT(solved, 0);
   const auto plan = nlohmann::json::parse(ompl_ddp::util::readFile(dir.file("plan.json")));
   const auto run = nlohmann::json::parse(ompl_ddp::util::readFile(dir.file("run.json")));
