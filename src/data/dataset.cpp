@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -55,16 +56,12 @@ Dataset emptyDataset(const scene::Scene& scene, const GenerateOptions& options) 
   return ds;
 }
 
-// Path n: a straight line between two poses drawn uniformly in the workspace, each state
-// labelled by the world.
-void drawPath(Dataset& ds, std::int64_t n, const scene::CollisionWorld& world, geometry::Random& rng) {
-  const scene::Scene& scene = world.scene();
+// Path n's poses written and each state labelled by the world, with the path's returns.
+void storePath(Dataset& ds, std::int64_t n, const scene::CollisionWorld& world, const std::function<geometry::Pose(int)>& pose) {
   const int states = ds.states();
   std::vector<double> dense(static_cast<std::size_t>(states)), sparse(static_cast<std::size_t>(states));
-  const geometry::Pose a(rng.uniformIn(scene.workspace_min, scene.workspace_max), rng.rotation());
-  const geometry::Pose b(rng.uniformIn(scene.workspace_min, scene.workspace_max), rng.rotation());
   for (int t = 0; t < states; ++t) {
-    const geometry::Pose p = geometry::interpolate(a, b, static_cast<double>(t) / ds.meta.length);
+    const geometry::Pose p = pose(t);
     const geometry::Vector7 v = geometry::toVector(p);
     float* out = ds.poses.data() + (n * states + t) * kStateDim;
     for (int i = 0; i < kStateDim; ++i) out[i] = static_cast<float>(v[i]);
@@ -76,6 +73,14 @@ void drawPath(Dataset& ds, std::int64_t n, const scene::CollisionWorld& world, g
   }
   ds.dense_return[static_cast<std::size_t>(n)] = static_cast<float>(scene::discountedReturn(dense));
   ds.sparse_return[static_cast<std::size_t>(n)] = static_cast<float>(scene::discountedReturn(sparse));
+}
+
+// Path n: a straight line between two poses drawn uniformly in the workspace.
+void drawPath(Dataset& ds, std::int64_t n, const scene::CollisionWorld& world, geometry::Random& rng) {
+  const scene::Scene& scene = world.scene();
+  const geometry::Pose a(rng.uniformIn(scene.workspace_min, scene.workspace_max), rng.rotation());
+  const geometry::Pose b(rng.uniformIn(scene.workspace_min, scene.workspace_max), rng.rotation());
+  storePath(ds, n, world, [&](int t) { return geometry::interpolate(a, b, static_cast<double>(t) / ds.meta.length); });
 }
 
 }  // namespace
@@ -91,6 +96,26 @@ Dataset generateDataset(const scene::Scene& scene, const GenerateOptions& option
     if ((n & 255) == 0) bar.update(n);
   }
   bar.finish();
+  return ds;
+}
+
+Dataset pathDataset(const std::vector<geometry::Path>& paths, const scene::Scene& scene, std::uint64_t seed) {
+  if (paths.empty()) throw std::invalid_argument("pathDataset: no paths");
+  GenerateOptions options;
+  options.paths = static_cast<std::int64_t>(paths.size());
+  options.length = static_cast<int>(paths.front().size()) - 1;
+  options.seed = seed;
+  checkOptions(options);
+  const scene::CollisionWorld world(scene);
+  Dataset ds = emptyDataset(scene, options);
+  for (std::int64_t n = 0; n < ds.paths; ++n) {
+    const geometry::Path& path = paths[static_cast<std::size_t>(n)];
+    if (path.size() != paths.front().size()) {
+      throw std::invalid_argument("pathDataset: path " + std::to_string(n) + " has " + std::to_string(path.size()) + " states, the first " +
+                                  std::to_string(paths.front().size()));
+    }
+    storePath(ds, n, world, [&](int t) { return path[static_cast<std::size_t>(t)]; });
+  }
   return ds;
 }
 

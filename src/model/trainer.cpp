@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ompl_ddp/data/dataset.h"
+#include "ompl_ddp/model/model_json.h"
 #include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/progress.h"
 #include "torch_model.h"
@@ -129,6 +130,7 @@ void checkOptions(const TrainOptions& o) {
     bad("--sparse-margin must be in [0, 0.1] m, got " + util::format("%g", o.train.sparse_margin));
   }
   if (o.train.sparse_margin > 0 && o.reward != scene::RewardType::Sparse) bad("--sparse-margin needs --reward sparse");
+  if (o.train.known_ends < 0) bad("--known-ends must be >= 0, got " + std::to_string(o.train.known_ends));
   if (o.checkpoint_every < 1) bad("--checkpoint-every must be >= 1");
   if (o.snapshot_every < 0 || (o.snapshot_every > 0 && o.snapshot_every % o.checkpoint_every != 0)) {
     bad("--snapshot-every must be a multiple of --checkpoint-every (" + std::to_string(o.checkpoint_every) + ")");
@@ -148,6 +150,13 @@ torch::Device trainingDevice(const std::string& name) {
 }
 
 void checkPathLength(const TrainOptions& o, const data::Dataset& ds, const TrainConfig& c) {
+  if (c.known_ends > 0) {
+    if (ds.states() < 2 * c.known_ends + 1) {
+      throw std::invalid_argument(o.data + ": paths of " + std::to_string(ds.states()) + " states have no free state between " +
+                                  std::to_string(c.known_ends) + " known ones at each end (--known-ends)");
+    }
+    return;
+  }
   if (ds.states() < c.max_inpaint * 2 + c.max_free_pause + c.max_free_pause_start + 2) {
     throw std::invalid_argument(o.data + ": paths of " + std::to_string(ds.states()) + " states are too short for --max-inpaint " +
                                 std::to_string(c.max_inpaint) + " and --free-pause " + std::to_string(c.max_free_pause) +
@@ -221,6 +230,18 @@ void resumeRun(Run& run, const std::string& state_path, const torch::Device& dev
   run.prior_seconds = ck.info.train_seconds;
   if (ck.members.find("rng_state.npy") == ck.members.end()) throw std::invalid_argument(state_path + ": missing rng_state");
   run.gen.set_state(loadTensor(ck, state_path, "rng_state", {static_cast<std::int64_t>(run.gen.get_state().numel())}));
+}
+
+// The weights of another model of the same network, in the network and its EMA.
+void initialiseFrom(Run& run, const std::string& path, const torch::Device& device) {
+  const RawCheckpoint ck = readCheckpoint(path, "model");
+  if (nlohmann::json(ck.info.network) != nlohmann::json(run.info.network) || ck.info.orientation != run.info.orientation) {
+    throw std::invalid_argument("--init " + path + ": its network (" + nlohmann::json(ck.info.network).dump() +
+                                ") is not the one trained here (" + nlohmann::json(run.info.network).dump() + ")");
+  }
+  loadParameters(ck, path, "weights/", *run.net);
+  loadParameters(ck, path, "weights/", *run.ema);
+  placeNetworks(run, device);
 }
 
 // The training state first, then the model: a kill between the two leaves a model one
@@ -338,8 +359,9 @@ TrainReport train(const TrainOptions& o) {
   removeStaleTemporaries(state_path);
   if (o.resume && std::filesystem::exists(state_path)) {
     resumeRun(run, state_path, device);
-  } else if (o.resume) {
-    std::fprintf(stderr, "train: no training state %s; starting from step 0\n", state_path.c_str());
+  } else {
+    if (o.resume) std::fprintf(stderr, "train: no training state %s; starting from step 0\n", state_path.c_str());
+    if (!o.init.empty()) initialiseFrom(run, o.init, device);
   }
   run.info.parameters = parameterCount(*run.net);
   run.net->train();

@@ -80,16 +80,11 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const Traini
   return {x, cond, known};
 }
 
-TrainingBatch drawBatch(const TrainingData& td, const TrainConfig& c, at::Generator& gen) {
+namespace {
+
+// The paused paths and parts of lines of a batch (TrainConfig's pauses), from the rows idx.
+void drawPausedPaths(TrainingBatch& batch, const TrainingData& td, const TrainConfig& c, const torch::Tensor& idx, at::Generator& gen) {
   const int B = c.batch;
-  const std::int64_t n = td.x0.size(0);
-  const std::int64_t L = td.x0.size(2);
-  TrainingBatch batch;
-  // The order of the draws is the random stream of every shipped model: keep it.
-  const torch::Tensor idx = torch::randint(n, {B}, gen, torch::kLong);
-  batch.level = torch::randint(c.diffusion_steps, {B}, gen, torch::kLong);
-  batch.noise = torch::randn({B, td.x0.size(1), L}, gen, torch::kFloat32);
-  batch.keep_condition = (torch::rand({B, 1}, gen) >= c.cond_dropout).to(torch::kFloat32);
   // A fraction of the batch is trained with a known end: the path pauses at its start for s
   // states or at its goal for g states (the line re-spaced over the other states), as the
   // sampler pins repeated start and goal states; the paused states are marked known. Of
@@ -117,6 +112,29 @@ TrainingBatch drawBatch(const TrainingData& td, const TrainConfig& c, at::Genera
   }
   std::tie(batch.x0, batch.condition, batch.known) = pausedBatch(td, idx, use & (at_start | both), use & (~at_start | both), s, g,
                                                                  free_pause, free_pause_start, part_from, part_to);
+}
+
+}  // namespace
+
+TrainingBatch drawBatch(const TrainingData& td, const TrainConfig& c, at::Generator& gen) {
+  const int B = c.batch;
+  const std::int64_t n = td.x0.size(0);
+  const std::int64_t L = td.x0.size(2);
+  TrainingBatch batch;
+  // The order of the draws is the random stream of every shipped model: keep it.
+  const torch::Tensor idx = torch::randint(n, {B}, gen, torch::kLong);
+  batch.level = torch::randint(c.diffusion_steps, {B}, gen, torch::kLong);
+  batch.noise = torch::randn({B, td.x0.size(1), L}, gen, torch::kFloat32);
+  batch.keep_condition = (torch::rand({B, 1}, gen) >= c.cond_dropout).to(torch::kFloat32);
+  if (c.known_ends > 0) {
+    // The data's paths as they are, their ends known (TrainConfig::known_ends).
+    batch.x0 = td.x0.index_select(0, idx);
+    batch.condition = (td.rewards.index_select(0, idx) * td.discounts).sum(1, true) / td.return_scale;
+    const torch::Tensor pos = torch::arange(L).view({1, 1, L});
+    batch.known = ((pos < c.known_ends) | (pos >= L - c.known_ends)).expand({B, 1, L});
+  } else {
+    drawPausedPaths(batch, td, c, idx, gen);
+  }
   if (td.scene_of.defined()) {
     batch.scene = td.scene_of.index_select(0, idx);
     // Self-conditioning: half the paths are trained with features read at the network's own

@@ -313,7 +313,7 @@ bool DdpPlanner::readyToSolve() {
   }
   try {
     sampling::validate(options_);
-    sampler_->models().forStrategy(options_.strategy);
+    sampler_->models().forStrategy(options_.strategy, options_.distilled);
   } catch (const std::exception& e) {
     OMPL_ERROR("%s: %s", getName().c_str(), e.what());
     return false;

@@ -166,7 +166,7 @@ RunPlanner::RunPlanner(const std::string& name, const scene::Scene& scene,
   if (m.diffusion) {
     if (!sampler) throw std::invalid_argument("planner " + m.name + " needs the diffusion models (no sampler given)");
     m.options.sampler.strategy = sampling::strategyFromString(m.name);
-    sampler->models().forStrategy(m.options.sampler.strategy);  // throws naming the missing model
+    sampler->models().forStrategy(m.options.sampler.strategy, m.options.sampler.distilled);  // throws naming the missing model
     if (sampler->world().scene().geometryHash() != scene.geometryHash())
       throw std::invalid_argument("planner " + m.name + ": the sampler's world is not scene '" + scene.name + "'");
     m.sampler = std::move(sampler);

@@ -2,6 +2,7 @@
 # strategies, strided sampling, best-of-n) and the evaluation of sampled paths.
 ompl_ddp_library(ompl_ddp_sampling
   cost.cpp
+  distill.cpp
   evaluate.cpp
   option_table.cpp
   quality.cpp

@@ -43,6 +43,8 @@ const std::vector<SamplerParameter> kParameters{
     {"harmonize", &Options::harmonize, 0, 1, 20, "extra noise-and-denoise passes of each step (RePaint's resampling)"},
     {"steer", &Options::steer, 0.0, 1.0, 1e6,
      "particle resampling after each step but the last two, by exp(-steer x the colliding fraction of each predicted path); 0 = off"},
+    {"distilled", &Options::distilled, 0, 0, 0,
+     "the dense model's strategies sample from the distilled model fast.ckpt (ddp distill), which needs fewer passes"},
     {"seed", &Options::seed, 0, 0, 0, "random seed (DdpPlanner: drawn from ompl::RNG; its batch b uses seed + b)"},
 };
 

@@ -37,9 +37,12 @@ torch::Tensor guidedPrediction(model::DenoiserImpl& net, const torch::Device& de
                                const torch::Tensor& mask, int k, double condition, double w, bool cfg, const torch::Tensor& scene) {
   const std::int64_t n = x.size(0);
   const std::int64_t L = x.size(2);
+  // At w = 1 the combination is the conditioned prediction itself: one pass of n.
+  const bool conditioned_only = cfg && w == 1.0;
+  if (conditioned_only) cfg = false;
   const std::int64_t batch = cfg ? 2 * n : n;
   torch::Tensor keep = torch::zeros({batch, 1});
-  if (cfg) keep.narrow(0, 0, n).fill_(1.0f);  // first half conditioned, second half not
+  if (cfg || conditioned_only) keep.narrow(0, 0, n).fill_(1.0f);  // first half conditioned, second half not
   const torch::Tensor eps =
       net.forward((cfg ? torch::cat({x, x}, 0) : x).to(device), mask.expand({batch, 1, L}).contiguous().to(device),
                    torch::full({batch}, k, torch::kLong).to(device), torch::full({batch, 1}, condition).to(device),

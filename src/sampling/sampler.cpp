@@ -143,6 +143,7 @@ ModelSet ModelSet::loadDirectory(const std::string& dir, const std::string& devi
   set.dense = load("dense.ckpt", scene::RewardType::Dense);
   set.sparse = load("sparse.ckpt", scene::RewardType::Sparse);
   if (!set.dense && !set.sparse) throw model::CheckpointError(dir + ": holds neither dense.ckpt nor sparse.ckpt");
+  set.fast = load("fast.ckpt", scene::RewardType::Dense);
   return set;
 }
 
@@ -150,6 +151,7 @@ ModelSet ModelSet::loadDirectory(const std::string& dir, const scene::Scene& sce
   ModelSet set = loadDirectory(dir, device);
   if (set.dense) set.dense->checkScene(scene);
   if (set.sparse) set.sparse->checkScene(scene);
+  if (set.fast) set.fast->checkScene(scene);
   return set;
 }
 
@@ -160,8 +162,15 @@ bool ModelSet::anyScene() const {
   return (dense || sparse) && any(dense) && any(sparse);
 }
 
-const model::DiffusionModel& ModelSet::forStrategy(Strategy s) const {
+const model::DiffusionModel& ModelSet::forStrategy(Strategy s, bool distilled) const {
   const bool sparse_needed = modelFor(s) == scene::RewardType::Sparse;
+  if (distilled && !sparse_needed) {
+    if (!fast) {
+      throw model::CheckpointError(std::string("strategy ") + toString(s) +
+                                   " with distilled needs fast.ckpt (ddp distill), which the model directory does not hold");
+    }
+    return *fast;
+  }
   const auto& m = sparse_needed ? sparse : dense;
   if (!m) {
     throw model::CheckpointError(std::string("strategy ") + toString(s) + " needs " + (sparse_needed ? "sparse" : "dense") +
@@ -178,11 +187,13 @@ DiffusionSampler::DiffusionSampler(std::shared_ptr<const scene::CollisionWorld> 
   };
   dense_grid_ = grid(models_.dense);
   sparse_grid_ = grid(models_.sparse);
+  fast_grid_ = grid(models_.fast);
 }
 
 const scene::DistanceGrid* DiffusionSampler::sceneGrid(const model::DiffusionModel& model) const {
   if (models_.dense.get() == &model) return dense_grid_.get();
   if (models_.sparse.get() == &model) return sparse_grid_.get();
+  if (models_.fast.get() == &model) return fast_grid_.get();
   return nullptr;
 }
 
@@ -393,7 +404,7 @@ struct ReverseRun {
       Timed t(profile.network_ms);
       prediction = guidedPrediction(*m.impl().net, device, x, cond.mask, k, condition, w, cfg, scene_features);
       ++profile.network_passes;
-      profile.network_paths += cfg ? 2 * n : n;
+      profile.network_paths += cfg && w != 1.0 ? 2 * n : n;
     }
     if (want_clean || grid) {
       Timed t(profile.update_ms);
@@ -459,7 +470,7 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
                                       const SamplerOptions& o, const std::function<bool()>& stop) const {
   validate(o);
   const auto t_start = std::chrono::steady_clock::now();
-  const model::DiffusionModel& m = models_.forStrategy(o.strategy);
+  const model::DiffusionModel& m = models_.forStrategy(o.strategy, o.distilled);
   const auto [start, goal] = onOneHemisphere(start_in, goal_in);
   torch::InferenceMode inference;
   ReverseRun run(o, m, *world_, sceneGrid(m), start, goal);

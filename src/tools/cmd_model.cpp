@@ -9,6 +9,8 @@
 #include "ompl_ddp/model/model_json.h"
 #include "ompl_ddp/model/trainer.h"
 #include "ompl_ddp/planner/sampler_parameters.h"
+#include "ompl_ddp/sampling/distill.h"
+#include "sampler_flags.h"
 #include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/progress.h"
 
@@ -89,6 +91,9 @@ void addDiffusionFlags(CLI::App* cmd, TrainFlags& f) {
 
 // How the training paths are drawn from the data: pauses, waits, parts, labels.
 void addPathFlags(CLI::App* cmd, TrainFlags& f) {
+  cmd->add_option("--known-ends", f.t.train.known_ends,
+                  "N > 0: take the data's paths as they are, their first and last N states known (sampled paths; 0 = pauses)")
+      ->capture_default_str();
   cmd->add_option("--inpaint-prob", f.t.train.inpaint_prob, "Probability of training a path with a pause at one end")->capture_default_str();
   cmd->add_option("--max-inpaint", f.t.train.max_inpaint, "Longest pause (states) in training")->capture_default_str();
   cmd->add_option("--pause-both", f.t.train.pause_both, "Fraction of the paused paths that pause at both ends")->capture_default_str();
@@ -110,6 +115,7 @@ void addPathFlags(CLI::App* cmd, TrainFlags& f) {
 
 // The run: data, output, optimiser, checkpoints, device.
 void addRunFlags(CLI::App* cmd, TrainFlags& f) {
+  cmd->add_option("--init", f.t.init, "Start from this model's weights (the same network; not on --resume)");
   cmd->add_option("--data", f.t.data, "Data set (.npz) from ddp generate")->required();
   cmd->add_option("--reward", f.reward, "Return used as the condition: dense or sparse")->capture_default_str();
   cmd->add_option("--out", f.t.out, "Model checkpoint to write (the training state goes to OUT.train)")->required();
@@ -153,6 +159,40 @@ void addTrain(CLI::App& app, const std::string& command_line) {
                 r.interrupted ? "interrupted, checkpoint written:" : "trained", opt->t.out.c_str(),
                 static_cast<long long>(r.parameters), static_cast<long long>(r.start_step), static_cast<long long>(r.steps),
                 util::formatDuration(r.seconds).c_str(), r.steps_per_second, r.loss);
+  });
+}
+
+void addDistill(CLI::App& app, const std::string& command_line) {
+  struct Options {
+    sampling::DistillOptions d;
+    bool quiet = false;
+    SamplerFlags flags;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("distill", "Train the distilled dense model of a scene on its dense model's sampled paths (fast queries)");
+  cmd->add_option("--scene", opt->d.scene_file, "Scene file (YAML)")->required();
+  cmd->add_option("--teacher", opt->d.teacher, "The scene's dense model (dense.ckpt)")->required();
+  cmd->add_option("--out", opt->d.out, "The distilled model to write (fast.ckpt beside dense.ckpt); its paths go to OUT.paths.npz")
+      ->required();
+  cmd->add_option("--queries", opt->d.queries, "Queries the teacher plans (half crossing, half any)")->check(numberIn(2, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--query-seed", opt->d.query_seed, "Seed of the queries")->capture_default_str();
+  cmd->add_option("--train-steps", opt->d.steps, "Training steps of the distilled model")->check(positiveNumber())->capture_default_str();
+  cmd->add_option("--checkpoint-every", opt->d.checkpoint_every, "Steps between checkpoints")->check(positiveNumber())
+      ->capture_default_str();
+  cmd->add_flag("--resume", opt->d.resume, "Continue from OUT.train, and from OUT.paths.npz without sampling again");
+  cmd->add_flag("--quiet", opt->quiet, "No progress bars");
+  opt->flags.add(*cmd, false);
+  cmd->callback([opt, command_line]() {
+    opt->d.teacher_options = opt->flags.resolve();
+    opt->d.progress = !opt->quiet;
+    opt->d.command = command_line;
+    const sampling::DistillReport r = sampling::distill(opt->d);
+    std::printf("distilled %s: %d paths of %d teacher queries%s, steps %lld -> %lld in %s (%.1f steps/s), loss %.4f\n",
+                opt->d.out.c_str(), r.paths, r.queries,
+                r.reused_paths ? " (kept)" : (" sampled in " + util::formatDuration(r.teacher_seconds)).c_str(),
+                static_cast<long long>(r.train.start_step), static_cast<long long>(r.train.steps),
+                util::formatDuration(r.train.seconds).c_str(), r.train.steps_per_second, r.train.loss);
   });
 }
 
@@ -254,6 +294,7 @@ void warnIfSlowBlas() {
 
 void addModelCommands(CLI::App& app, const std::string& command_line) {
   addTrain(app, command_line);
+  addDistill(app, command_line);
   addInfo(app);
 }
 

@@ -355,3 +355,48 @@ TEST(TrainModelsScript, RefusesBadInputByName) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("usage:"), std::string::npos) << r.output;
 }
+
+// ddp distill end to end with the tiny dense model as the teacher: its valid paths kept beside the
+// student, the student trained from the teacher's weights with the pinned ends known, a second
+// run keeps the paths, and the student plans through --distilled from a directory that holds it.
+TEST(CliDistill, TheStudentLearnsTheTeachersPathsAndPlansAsFastCkpt) {
+  TempDir dir("cli_distill");
+  const std::string scene = sourcePath("config/scenes/scn1.yaml");
+  const std::string out = dir.file("fast.ckpt");
+  const std::string run = ddp("distill --quiet --scene " + scene + " --teacher " + tinyModels().dir + "/dense.ckpt --out " + out +
+                              " --queries 4 --train-steps 4 --checkpoint-every 2 --horizon 32 --samples 3 --steps 4 --harmonize 0");
+  auto r = runCommand(run);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("of 4 teacher queries sampled in"), std::string::npos) << r.output;
+  ASSERT_TRUE(std::filesystem::exists(out));
+  ASSERT_TRUE(std::filesystem::exists(out + ".paths.npz"));
+  r = runCommand(ddp("info " + out));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("known_ends 5"), std::string::npos) << r.output;  // the sampler's 5 pinned states
+  EXPECT_NE(r.output.find("data: fast.ckpt.paths.npz"), std::string::npos) << r.output;
+
+  r = runCommand(run + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("(kept)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("steps 4 -> 4"), std::string::npos) << r.output;
+
+  const std::string models = dir.file("models");
+  std::filesystem::create_directories(models);
+  std::filesystem::copy_file(tinyModels().dir + "/dense.ckpt", models + "/dense.ckpt");
+  r = runCommand(ddp("plan --scene " + scene + " --models " + models + " --query across --horizon 32 --samples 3 --steps 4 --distilled --json"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("fast.ckpt"), std::string::npos) << r.output;
+  std::filesystem::copy_file(out, models + "/fast.ckpt");
+  r = runCommand(ddp("plan --scene " + scene + " --models " + models + " --query across --horizon 32 --samples 3 --steps 4 --distilled --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["path"].size(), 33u);
+
+  r = runCommand(ddp("distill --quiet --scene " + scene + " --teacher " + tinyModels().dir + "/dense.ckpt --out " + dir.file("x.ckpt") +
+                     " --queries 1"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("--queries"), std::string::npos) << r.output;
+  r = runCommand(ddp("distill --quiet --scene " + scene + " --teacher " + tinyModels().dir + "/dense.ckpt --out " + dir.file("x.ckpt") +
+                     " --train-steps 0"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("--train-steps"), std::string::npos) << r.output;
+}

@@ -178,6 +178,32 @@ TEST(TrainingBatch, PausedPathsStayAtTheirEndThenFollowTheLine) {
   EXPECT_LT((x.narrow(1, 3, 4).norm(2, 1) - 1).abs().max().item<double>(), 1e-5);
 }
 
+// known_ends: the data's paths enter the batch as they are (no pause, no part of a line), their
+// first and last N states marked known, as the sampler pins them.
+TEST(TrainingBatch, KnownEndsTakeThePathsAsTheyAreWithTheirEndsKnown) {
+  const auto ds = data::readDataset(tinyModels().data);
+  const auto norm = model::Normalizer::fromWorkspace(ds.meta.workspace_min, ds.meta.workspace_max);
+  const double scale = scene::returnScale(ds.states());
+  const auto td = model::prepareTrainingData(ds, norm, scene::RewardType::Dense, scale);
+  model::TrainConfig c;
+  c.batch = 8;
+  c.known_ends = 3;
+  c.inpaint_prob = 1.0;  // ignored with known_ends
+  at::Generator gen = at::detail::createCPUGenerator(5);
+  const model::TrainingBatch b = model::drawBatch(td, c, gen);
+  const std::int64_t L = ds.states();
+  ASSERT_EQ(b.x0.size(0), 8);
+  ASSERT_EQ(b.x0.size(2), L);
+  for (std::int64_t i = 0; i < 8; ++i) {
+    // Row i is one stored path exactly.
+    const torch::Tensor d = (td.x0 - b.x0[i].unsqueeze(0)).abs().amax({1, 2});
+    EXPECT_LT(d.min().item<double>(), 1e-6) << i;
+    EXPECT_TRUE(b.known[i][0].narrow(0, 0, 3).all().item<bool>()) << i;
+    EXPECT_TRUE(b.known[i][0].narrow(0, L - 3, 3).all().item<bool>()) << i;
+    EXPECT_FALSE(b.known[i][0].narrow(0, 3, L - 6).any().item<bool>()) << i;
+  }
+}
+
 // A free wait at the goal: the line arrives p states before the g known goal states, and the
 // states between stay at the goal without being marked known.
 TEST(Trainer, FreePauseArrivesEarlyAndWaitsUnmarked) {

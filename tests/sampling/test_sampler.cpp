@@ -459,6 +459,16 @@ TEST(ModelSet, MissingModelsAreNamed) {
   } catch (const model::CheckpointError& e) {
     EXPECT_NE(std::string(e.what()).find("cfg-sparse+cg needs sparse.ckpt"), std::string::npos);
   }
+  try {
+    only_dense.forStrategy(sampling::Strategy::CfgDense, true);
+    FAIL();
+  } catch (const model::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("with distilled needs fast.ckpt"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(&only_dense.forStrategy(sampling::Strategy::CfgDense), f.models.dense.get());
+  sampling::ModelSet with_fast = only_dense;
+  with_fast.fast = f.models.dense;  // any dense model stands in for the distilled one here
+  EXPECT_EQ(&with_fast.forStrategy(sampling::Strategy::Cg, true), with_fast.fast.get());
   const scene::Scene scn2 = scene::loadScene(ompl_ddp::testing::sourcePath("config/scenes/scn2.yaml"));
   EXPECT_THROW(sampling::ModelSet::loadDirectory(tinyModels().dir, scn2), model::CheckpointError);
 }

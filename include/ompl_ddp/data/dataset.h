@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ompl_ddp/geometry/path.h"
 #include "ompl_ddp/geometry/pose.h"
 #include "ompl_ddp/scene/scene.h"
 
@@ -64,6 +65,11 @@ Dataset generateDataset(const scene::Scene& scene, const GenerateOptions& option
 /// by that scene's world. meta names the set `set_name`; its hash is that of every scene's
 /// geometry. Throws std::invalid_argument for no scenes or scenes of different workspaces.
 Dataset generateDataset(const std::vector<scene::Scene>& scenes, const std::string& set_name, const GenerateOptions& options);
+
+/// A data set of given paths (all of one length, each state's orientation as given) instead of
+/// straight lines, labelled by the scene's world: the sampled paths a distilled model learns
+/// from (sampling/distill.h). `seed` is recorded as the set's.
+Dataset pathDataset(const std::vector<geometry::Path>& paths, const scene::Scene& scene, std::uint64_t seed);
 
 /// Writes the .npz atomically (temporary file + rename).
 void writeDataset(const Dataset& dataset, const std::string& path);

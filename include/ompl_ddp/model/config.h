@@ -147,6 +147,10 @@ struct TrainConfig {
   /// at least the margin rather than of a hair. Validity and selection still use the true
   /// clearance. 0 = the paper's sparse reward.
   double sparse_margin{0.0};
+  /// 0: the pauses above. N > 0: each data path is taken as it is, its first and last N states
+  /// known: data of sampled paths that already rest N states at each end, as the paths of a
+  /// teacher's sampler do (the distilled model, sampling/distill.h).
+  int known_ends{0};
   std::uint64_t seed{0};
 };
 

@@ -29,6 +29,9 @@ struct TrainOptions {
   int threads{1};  ///< torch intra-op threads, 0 = libtorch's default (docs/SPEED.md, "Threads")
   bool progress{true};
   std::string command;  ///< recorded in the checkpoint
+  /// A model checkpoint of the same network whose weights the run starts from (fine-tuning, a
+  /// distilled model from its teacher); empty = random initialisation. Ignored on --resume.
+  std::string init;
 };
 
 struct TrainReport {

@@ -65,6 +65,7 @@ struct SamplerOptions {
   double start_noise{1.0};
   int harmonize{3};
   double steer{200.0};
+  bool distilled{false};
   std::uint64_t seed{0};
 };
 
@@ -107,16 +108,19 @@ struct SampleResult {
 struct ModelSet {
   std::shared_ptr<const model::DiffusionModel> dense;
   std::shared_ptr<const model::DiffusionModel> sparse;
+  /// The distilled dense model (sampling/distill.h), when the directory has one.
+  std::shared_ptr<const model::DiffusionModel> fast;
 
-  /// Loads DIR/dense.ckpt and DIR/sparse.ckpt (either may be missing, not both) and checks
-  /// that both were trained for `scene`.
+  /// Loads DIR/dense.ckpt and DIR/sparse.ckpt (either may be missing, not both), and
+  /// DIR/fast.ckpt where it exists, and checks that all were trained for `scene`.
   static ModelSet loadDirectory(const std::string& dir, const scene::Scene& scene, const std::string& device = "cpu");
   /// The same without a scene: the models are checked against one later (checkScene).
   static ModelSet loadDirectory(const std::string& dir, const std::string& device = "cpu");
   /// Every model it holds plans in any scene of its workspace (model::ModelScope::Workspace).
   bool anyScene() const;
-  /// The model for a strategy; throws naming the missing file.
-  const model::DiffusionModel& forStrategy(Strategy s) const;
+  /// The model for a strategy, the distilled one for a strategy of the dense model when
+  /// `distilled`; throws naming the missing file.
+  const model::DiffusionModel& forStrategy(Strategy s, bool distilled = false) const;
 };
 
 class DiffusionSampler {
@@ -140,7 +144,7 @@ public:
 private:
   std::shared_ptr<const scene::CollisionWorld> world_;
   ModelSet models_;
-  std::shared_ptr<const scene::DistanceGrid> dense_grid_, sparse_grid_;
+  std::shared_ptr<const scene::DistanceGrid> dense_grid_, sparse_grid_, fast_grid_;
 };
 
 }  // namespace ompl_ddp::sampling

@@ -1,0 +1,47 @@
+// The distilled model of a scene: a dense model that learns the sampler's own output. The
+// teacher (the scene's dense model with the sampler's defaults: 12 steps with 3 harmonizing
+// passes, guidance in two parts, particle resampling) plans random queries; its valid paths,
+// labelled by the scene, become the data of a student that starts from the teacher's weights
+// and learns those paths with both ends known as the sampler pins them. Its paths no longer
+// need the guidance's second pass nor the harmonizing passes: the fast queries of
+// docs/SAMPLING.md ("Fast queries").
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "ompl_ddp/model/trainer.h"
+#include "ompl_ddp/sampling/sampler.h"
+
+namespace ompl_ddp::sampling {
+
+struct DistillOptions {
+  std::string scene_file;
+  std::string teacher;  ///< the scene's dense model checkpoint
+  /// The student checkpoint to write (models/SCENE/fast.ckpt); the teacher's paths are kept
+  /// as out + ".paths.npz", so that a second run trains from them without sampling again.
+  std::string out;
+  int queries{2000};  ///< half crossing queries (crossingQueries), half any two free poses
+  std::uint64_t query_seed{7};
+  SamplerOptions teacher_options;  ///< the teacher's sampler: the defaults, strategy cfg-dense
+  std::int64_t steps{10000};       ///< the student's training steps
+  std::int64_t checkpoint_every{2000};
+  bool resume{false};
+  bool progress{true};
+  std::string command;  ///< recorded in the student checkpoint
+};
+
+struct DistillReport {
+  int queries{0};
+  int paths{0};                 ///< valid teacher paths the student learned from
+  bool reused_paths{false};     ///< read from out + ".paths.npz"
+  double teacher_seconds{0};
+  model::TrainReport train;
+};
+
+/// Samples the teacher's paths (unless kept from an earlier run) and trains the student.
+/// Throws std::invalid_argument for bad options, model::CheckpointError for a teacher that does
+/// not load or was not trained for the scene.
+DistillReport distill(const DistillOptions& options);
+
+}  // namespace ompl_ddp::sampling

@@ -1,0 +1,101 @@
+#include "ompl_ddp/sampling/distill.h"
+
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+
+#include "ompl_ddp/data/dataset.h"
+#include "ompl_ddp/geometry/random.h"
+#include "ompl_ddp/sampling/quality.h"
+#include "ompl_ddp/util/progress.h"
+
+namespace ompl_ddp::sampling {
+
+namespace {
+
+// Half crossing queries, half two free poses anywhere (most of them joined by a free straight
+// line): the student sees detours and the paths that need none.
+std::vector<scene::Query> teacherQueries(const scene::CollisionWorld& world, int count, std::uint64_t seed) {
+  std::vector<scene::Query> queries = crossingQueries(world, count / 2, seed, true);
+  geometry::Random rng(seed + 1);
+  const scene::Scene& s = world.scene();
+  while (static_cast<int>(queries.size()) < count) {
+    const Eigen::Vector3d a = rng.uniformIn(s.workspace_min, s.workspace_max);
+    const Eigen::Vector3d b = rng.uniformIn(s.workspace_min, s.workspace_max);
+    if (!world.isValid(a) || !world.isValid(b) || (a - b).norm() < 0.05) continue;
+    const bool turn = queries.size() % 2 == 1;
+    queries.push_back({"", geometry::Pose(a, turn ? rng.rotation() : s.default_orientation),
+                       geometry::Pose(b, turn ? rng.rotation() : s.default_orientation)});
+  }
+  return queries;
+}
+
+// The teacher's valid paths over the queries (every valid one of each batch, not only the best).
+std::vector<geometry::Path> teacherPaths(const DistillOptions& o, const scene::Scene& scene, double& seconds) {
+  const auto world = std::make_shared<const scene::CollisionWorld>(scene);
+  ModelSet teacher;
+  teacher.dense = model::DiffusionModel::load(o.teacher);
+  teacher.dense->checkScene(scene);
+  const DiffusionSampler sampler(world, teacher);
+  const std::vector<scene::Query> queries = teacherQueries(*world, o.queries, o.query_seed);
+  std::vector<geometry::Path> paths;
+  util::ProgressBar bar("teacher", static_cast<std::int64_t>(queries.size()), "queries", o.progress);
+  const auto t0 = std::chrono::steady_clock::now();
+  SamplerOptions so = o.teacher_options;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    so.seed = o.query_seed * 100000 + i;
+    const SampleResult r = sampler.sample(queries[i].start, queries[i].goal, so);
+    for (std::size_t b = 0; b < r.paths.size(); ++b) {
+      if (r.metrics[b].valid) paths.push_back(r.paths[b]);
+    }
+    bar.update(static_cast<std::int64_t>(i + 1), std::to_string(paths.size()) + " paths");
+  }
+  bar.finish(std::to_string(paths.size()) + " paths");
+  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return paths;
+}
+
+}  // namespace
+
+DistillReport distill(const DistillOptions& o) {
+  if (o.queries < 2) throw std::invalid_argument("distill: --queries must be >= 2, got " + std::to_string(o.queries));
+  if (o.teacher_options.strategy != Strategy::CfgDense) throw std::invalid_argument("distill: the teacher samples with cfg-dense");
+  if (o.teacher_options.start_repeats != o.teacher_options.goal_repeats) {
+    throw std::invalid_argument("distill: the teacher pins as many states at each end (start_repeats = goal_repeats)");
+  }
+  validate(o.teacher_options);
+  const scene::Scene scene = scene::loadScene(o.scene_file);
+  DistillReport report;
+  report.queries = o.queries;
+  const std::string data = o.out + ".paths.npz";
+  if (std::filesystem::exists(data)) {
+    report.reused_paths = true;
+    report.paths = static_cast<int>(data::readDataset(data).paths);
+  } else {
+    const std::vector<geometry::Path> paths = teacherPaths(o, scene, report.teacher_seconds);
+    if (paths.empty()) throw std::invalid_argument("distill: the teacher found no valid path in " + std::to_string(o.queries) + " queries");
+    report.paths = static_cast<int>(paths.size());
+    data::writeDataset(data::pathDataset(paths, scene, o.query_seed), data);
+  }
+  // The student: the teacher's network and recipe, its weights to start from, the paths as
+  // they are with their pinned ends known.
+  const model::ModelInfo teacher = model::readModelInfo(o.teacher);
+  model::TrainOptions t;
+  t.data = data;
+  t.reward = scene::RewardType::Dense;
+  t.out = o.out;
+  t.steps = o.steps;
+  t.resume = o.resume;
+  t.network = teacher.network;
+  t.orientation = teacher.orientation;
+  t.train = teacher.train;
+  t.train.known_ends = o.teacher_options.start_repeats;
+  t.checkpoint_every = o.checkpoint_every;
+  t.init = o.teacher;
+  t.progress = o.progress;
+  t.command = o.command;
+  report.train = model::train(t);
+  return report;
+}
+
+}  // namespace ompl_ddp::sampling
