@@ -166,6 +166,12 @@ void DdpPlanner::setModelDirectory(const std::string& dir) {
   }
   if (models.anyScene()) {  // the scene comes from the validity checker when solving
     any_scene_models_ = std::move(models);
+    // Such a model plans with the preset general's light collision cost unless one was chosen.
+    if (!options_.cost_weight_collision) {
+      const sampling::SamplerOptions& general = sampling::samplerPreset("general").options;
+      options_.cost_weight_collision = general.cost_weight_collision;
+      options_.collision_margin = general.collision_margin;
+    }
     sampler_.reset();
     paths_.reset();
     scene_checker_ = nullptr;
@@ -256,7 +262,7 @@ void DdpPlanner::rebuildPaths() {
 void DdpPlanner::setup() {
   Planner::setup();
   requireSupportedSpace(*si_->getStateSpace(), getName());
-  if (!sampler_) {
+  if (!sampler_ && !any_scene_models_) {  // models of any scene read the scene when solving
     OMPL_WARN("%s: no diffusion model yet: set the parameters model_dir and scene_file before solving", getName().c_str());
   }
 }

@@ -64,10 +64,19 @@ SamplerOptions loopOptions() {
   return o;
 }
 
+SamplerOptions generalOptions() {
+  SamplerOptions o;
+  o.cost_weight_collision = 0.003;
+  o.collision_margin = 0.015;
+  return o;
+}
+
 const std::vector<SamplerPreset> kPresets{
     {"default", "the sampler's defaults: ddp plan, ddp eval, ddp bench, DdpPlanner", SamplerOptions{}},
     {"paper", "the paper's open-loop studies (ddp report): w = 1.2 throughout, every sample denoised on its own", paperOptions()},
     {"loop", "the closed loop (ddp run, ddp experiment): best of n by dense return, no particle resampling", loopOptions()},
+    {"general", "a model of any scene (models/general; DdpPlanner's default with one): a light collision cost, w_c 0.003 below 1.5 cm",
+     generalOptions()},
 };
 
 }  // namespace

@@ -90,6 +90,10 @@ TEST(ValidityScene, TheCheckersInvalidCellsBecomeBoxes) {
 TEST(DdpPlannerAnyScene, PlansAroundTheUsersObstaclesFromItsValidityCheckerAlone) {
   const auto ss = userSetup();
   auto ddp = std::make_shared<planner::DdpPlanner>(ss->getSpaceInformation(), priorDirectory());
+  // A model of any scene starts from the preset general's collision cost.
+  ASSERT_TRUE(ddp->getSamplerOptions().cost_weight_collision.has_value());
+  EXPECT_EQ(*ddp->getSamplerOptions().cost_weight_collision, 0.003);
+  EXPECT_EQ(ddp->getSamplerOptions().collision_margin, 0.015);
   ASSERT_TRUE(ddp->params().setParams({{"strategy", "cg"}, {"horizon", "48"}, {"samples", "8"}, {"steps", "20"},
                                        {"harmonize", "0"}, {"start_repeats", "2"}, {"goal_repeats", "2"}, {"seed", "1"}}));
   ss->setPlanner(ddp);
@@ -120,4 +124,20 @@ TEST(DdpPlannerAnyScene, RefusesASpaceOutsideItsWorkspaceAndModelsOfOneScene) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("plan only in the scene they were trained for"), std::string::npos) << e.what();
   }
+}
+
+// The shipped general model (models/general) with the planner's defaults, in the user's scene
+// of a lambda: the block and the ball were never a scene of its training.
+TEST(DdpPlannerAnyScene, TheShippedGeneralModelPlansInTheUsersScene) {
+  const std::string dir = sourcePath("models/general");
+  if (!std::filesystem::exists(dir + "/dense.ckpt")) GTEST_SKIP() << dir << " does not exist";
+  const auto ss = userSetup();
+  auto ddp = std::make_shared<planner::DdpPlanner>(ss->getSpaceInformation(), dir);
+  ddp->setSeed(3);
+  ss->setPlanner(ddp);
+  ASSERT_EQ(ss->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  const og::PathGeometric& path = ss->getSolutionPath();
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) EXPECT_TRUE(userValid(path.getState(i))) << i;
+  EXPECT_TRUE(path.check());
+  EXPECT_EQ(ddp->getSampler()->world().scene().name, "validity checker");
 }

@@ -57,8 +57,10 @@ public:
   /// Loads the models of DIR that plan in any scene of their workspace (the general model, or a
   /// prior trained on an empty scene): the scene is read from the SpaceInformation's own
   /// StateValidityChecker when solving (planner/validity_scene.h), once per checker and again
-  /// after clear(). std::invalid_argument when a model plans only in its own scene (give it
-  /// one), or when the space's bounds leave the workspace the models were trained on.
+  /// after clear(). Unless a collision cost weight was set, it plans with the preset general's
+  /// collision cost (sampling/option_table.h). std::invalid_argument when a model plans only in
+  /// its own scene (give it one), or when the space's bounds leave the workspace the models were
+  /// trained on.
   DdpPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& model_dir);
   ~DdpPlanner() override;
 

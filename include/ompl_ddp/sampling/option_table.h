@@ -50,7 +50,8 @@ struct SamplerPreset {
 
 /// "default": SamplerOptions{}, what `ddp plan`, `ddp eval` and DdpPlanner use. "paper": the
 /// sampler of the paper's open-loop studies (`ddp report`). "loop": the closed loop's (`ddp
-/// run`, `ddp experiment`). Why each differs: docs/SAMPLING.md, "Presets".
+/// run`, `ddp experiment`). "general": a model of any scene's (models/general), which
+/// DdpPlanner starts from with such a model. Why each differs: docs/SAMPLING.md, "Presets".
 const std::vector<SamplerPreset>& samplerPresets();
 /// The preset of that name; throws std::invalid_argument listing the known names.
 const SamplerPreset& samplerPreset(const std::string& name);
