@@ -1,13 +1,21 @@
 // Latency of one diffusion planning query with the shipped models: n = 5 paths, horizon 128,
 // guidance on, for each strategy, with the default (strided) step count and with the full
-// 200-step DDPM; cfg-dense also without the particle resampling (steer:0), the paper's sampler.
-// Run: build/benchmarks/bench_sampler [--benchmark_repetitions=5]
+// 200-step DDPM; cfg-dense also without the particle resampling (steer:0), the paper's sampler,
+// with guidance only above the switch (late_w:1) and without guidance at fewer steps (the
+// preset fast); cfg-dense's cost against the horizon (32-256) and the samples (1-32). Each
+// query reports its network passes, the paths through the network, the FLOPs of those passes
+// (model::DiffusionModel::flopsPerPath) and the GFLOP/s they ran at in the network's own time; peak/ measures this
+// machine's float32 matrix product and the Eq-Net's convolution through libtorch, the ceiling
+// those GFLOP/s are a fraction of (docs/SPEED.md).
+// Run: build/benchmarks/bench_sampler [--benchmark_repetitions=5] [--benchmark_filter=query/]
 // Environment: OMPL_DDP_MODELS (default models/scn1), OMPL_DDP_SCENE (default config/scenes/scn1.yaml).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <memory>
 
+#include "ompl_ddp/model/compute.h"
+#include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/sampling/sampler.h"
 
 namespace {
@@ -33,26 +41,68 @@ const Setup& setup() {
   return s;
 }
 
-void planQuery(benchmark::State& state, sampling::Strategy strategy, int steps, double steer) {
+struct Query {
+  sampling::Strategy strategy{sampling::Strategy::CfgDense};
+  int steps{0};          // 0: the options' own
+  double steer{-1};      // < 0: the options' own
+  double late_w{-1};     // < 0: the options' own
+  int horizon{128};
+  int samples{5};
+  const char* preset{"default"};
+};
+
+void planQuery(benchmark::State& state, Query q) {
   const Setup& s = setup();
-  const auto& q = s.scene.queries.at(0);
-  sampling::SamplerOptions o;
-  o.strategy = strategy;
-  o.horizon = 128;
-  o.samples = 5;
-  if (steps > 0) o.steps = steps;
-  if (steer >= 0) o.steer = steer;
+  const auto& query = s.scene.queries.at(0);
+  sampling::SamplerOptions o = sampling::samplerPreset(q.preset).options;
+  o.strategy = q.strategy;
+  o.horizon = q.horizon;
+  o.samples = q.samples;
+  if (q.steps > 0) o.steps = q.steps;
+  if (q.steer >= 0) o.steer = q.steer;
+  if (q.late_w >= 0) o.late_guidance_scale = q.late_w;
   std::uint64_t seed = 0;
   int valid = 0, total = 0;
+  double passes = 0, paths = 0, seconds = 0;
   for (auto _ : state) {
     o.seed = seed++;
-    const auto r = s.sampler->sample(q.start, q.goal, o);
+    const auto r = s.sampler->sample(query.start, query.goal, o);
     valid += r.metrics[static_cast<std::size_t>(r.best)].valid ? 1 : 0;
     ++total;
+    passes += r.profile.network_passes;
+    paths += static_cast<double>(r.profile.network_paths);
+    seconds += 1e-3 * r.profile.network_ms;
     benchmark::DoNotOptimize(r.best);
   }
-  state.counters["valid"] = static_cast<double>(valid) / std::max(1, total);
+  const double n = std::max(1, total);
+  const double flops = paths / n * s.sampler->models().forStrategy(o.strategy).flopsPerPath(o.horizon + 1);
+  state.counters["valid"] = valid / n;
   state.counters["steps"] = std::min(o.steps, 200);
+  state.counters["passes"] = passes / n;
+  state.counters["net_paths"] = paths / n;
+  state.counters["GFLOP"] = flops * 1e-9;
+  state.counters["net_GFLOP/s"] = flops * 1e-9 / std::max(seconds / n, 1e-12);  // in the network's own time
+}
+
+// This machine's float32 ceiling through libtorch: a 1024 x 1024 matrix product, and the
+// Eq-Net's own layer (64 channels, kernel 5) over 10 paths of 129 states and over 64 paths of
+// 1024 states.
+void peakMatmul(benchmark::State& state) {
+  double g = 0;
+  for (auto _ : state) g = model::measureMatmulGflops(1024, 5);
+  state.counters["GFLOP/s"] = g;
+}
+
+void peakConv(benchmark::State& state) {
+  double g = 0;
+  const int batch = static_cast<int>(state.range(0)), length = static_cast<int>(state.range(1));
+  for (auto _ : state) g = model::measureConv1dGflops(batch, 64, length, 5, 5);
+  state.counters["GFLOP/s"] = g;
+}
+
+void add(const std::string& name, const Query& q, int iterations = 0) {
+  auto* b = benchmark::RegisterBenchmark(name.c_str(), planQuery, q)->Unit(benchmark::kMillisecond)->UseRealTime();
+  if (iterations > 0) b->Iterations(iterations);
 }
 
 }  // namespace
@@ -60,18 +110,33 @@ void planQuery(benchmark::State& state, sampling::Strategy strategy, int steps, 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   const sampling::SamplerOptions defaults;
+  const std::string steps = "/steps:" + std::to_string(defaults.steps);
   for (auto strategy : sampling::allStrategies()) {
-    const std::string name = std::string("query/") + sampling::toString(strategy) + "/steps:" + std::to_string(defaults.steps);
-    benchmark::RegisterBenchmark(name.c_str(), planQuery, strategy, 0, -1.0)->Unit(benchmark::kMillisecond)->UseRealTime();
+    Query q;
+    q.strategy = strategy;
+    add(std::string("query/") + sampling::toString(strategy) + steps, q);
   }
-  const std::string plain = "query/cfg-dense/steps:" + std::to_string(defaults.steps) + "/steer:0";
-  benchmark::RegisterBenchmark(plain.c_str(), planQuery, sampling::Strategy::CfgDense, 0, 0.0)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
-  benchmark::RegisterBenchmark("query/cfg-dense+cg/steps:200", planQuery, sampling::Strategy::CfgDenseCg, 200, -1.0)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime()
-      ->Iterations(5);
+  add("query/cfg-dense" + steps + "/steer:0", Query{sampling::Strategy::CfgDense, 0, 0.0});
+  add("query/cfg-dense" + steps + "/late_w:1", Query{sampling::Strategy::CfgDense, 0, -1, 1.0});
+  for (auto strategy : sampling::allStrategies()) {
+    Query q;
+    q.strategy = strategy;
+    q.preset = "fast";
+    add(std::string("query/") + sampling::toString(strategy) + "/fast", q);
+  }
+  add("query/cfg-dense+cg/steps:200", Query{sampling::Strategy::CfgDenseCg, 200}, 5);
+  for (int h : {32, 64, 128, 256}) {
+    Query q;
+    q.horizon = h;
+    add("horizon/cfg-dense/h:" + std::to_string(h), q);
+  }
+  for (int n : {1, 2, 5, 10, 20, 32}) {
+    Query q;
+    q.samples = n;
+    add("samples/cfg-dense/n:" + std::to_string(n), q);
+  }
+  benchmark::RegisterBenchmark("peak/matmul:1024", peakMatmul)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+  benchmark::RegisterBenchmark("peak/conv1d:64ch-k5", peakConv)->Args({10, 129})->Args({64, 1024})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -213,6 +213,25 @@ std::shared_ptr<const DiffusionModel> DiffusionModel::load(const std::string& pa
   return std::make_shared<const DiffusionModel>(path, ck.info, impl);
 }
 
+double DiffusionModel::flopsPerPath(int states) const {
+  if (states < 1) throw std::invalid_argument("flopsPerPath: states must be >= 1, got " + std::to_string(states));
+  double flops = 0;
+  for (const auto& m : impl_->net->modules(false)) {
+    if (const auto* conv = m->as<torch::nn::Conv1dImpl>()) {
+      const auto& o = conv->options;
+      flops += 2.0 * static_cast<double>(o.out_channels()) * static_cast<double>(o.in_channels() / o.groups()) *
+               static_cast<double>((*o.kernel_size())[0]) * states;
+    } else if (const auto* up = m->as<torch::nn::ConvTranspose1dImpl>()) {
+      const auto& o = up->options;
+      flops += 2.0 * static_cast<double>(o.out_channels() / o.groups()) * static_cast<double>(o.in_channels()) *
+               static_cast<double>((*o.kernel_size())[0]) * states;
+    } else if (const auto* linear = m->as<torch::nn::LinearImpl>()) {
+      flops += 2.0 * static_cast<double>(linear->options.in_features()) * static_cast<double>(linear->options.out_features());
+    }
+  }
+  return flops;
+}
+
 void DiffusionModel::checkScene(const scene::Scene& scene) const {
   if (info_.scene.scope == ModelScope::Workspace) {
     // The training workspace is the box the normaliser maps to [-1, 1].

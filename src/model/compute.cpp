@@ -81,22 +81,46 @@ void setComputeThreads(int n) {
   torch::set_num_threads(n);
 }
 
-double measureMatmulGflops(int n, int repeats) {
-  if (n < 1) throw std::invalid_argument("matrix size must be >= 1, got " + std::to_string(n));
+namespace {
+
+// The median of `repeats` timed calls of f after one warm-up (thread pools, page faults).
+template <class F>
+double medianSeconds(int repeats, const F& f) {
   if (repeats < 1) throw std::invalid_argument("repeats must be >= 1, got " + std::to_string(repeats));
-  torch::InferenceMode inference;
-  const torch::Tensor a = torch::rand({n, n});
-  const torch::Tensor b = torch::rand({n, n});
-  torch::Tensor c = torch::mm(a, b);  // warm-up: thread pools, page faults
+  f();
   std::vector<double> seconds;
   for (int i = 0; i < repeats; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    c = torch::mm(a, b);
+    f();
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   std::nth_element(seconds.begin(), seconds.begin() + repeats / 2, seconds.end());
-  const double median = std::max(seconds[static_cast<std::size_t>(repeats / 2)], 1e-12);
+  return std::max(seconds[static_cast<std::size_t>(repeats / 2)], 1e-12);
+}
+
+}  // namespace
+
+double measureMatmulGflops(int n, int repeats) {
+  if (n < 1) throw std::invalid_argument("matrix size must be >= 1, got " + std::to_string(n));
+  torch::InferenceMode inference;
+  const torch::Tensor a = torch::rand({n, n});
+  const torch::Tensor b = torch::rand({n, n});
+  torch::Tensor c;
+  const double median = medianSeconds(repeats, [&] { c = torch::mm(a, b); });
   return 2.0 * n * static_cast<double>(n) * n / median * 1e-9;
+}
+
+double measureConv1dGflops(int batch, int channels, int length, int kernel, int repeats) {
+  if (batch < 1 || channels < 1 || length < 1 || kernel < 1) {
+    throw std::invalid_argument("convolution sizes must be >= 1, got batch " + std::to_string(batch) + ", channels " +
+                                std::to_string(channels) + ", length " + std::to_string(length) + ", kernel " + std::to_string(kernel));
+  }
+  torch::InferenceMode inference;
+  const torch::Tensor x = torch::rand({batch, channels, length});
+  const torch::Tensor w = torch::rand({channels, channels, kernel});
+  torch::Tensor y;
+  const double median = medianSeconds(repeats, [&] { y = torch::conv1d(x, w, {}, 1, kernel / 2); });
+  return 2.0 * batch * static_cast<double>(channels) * channels * kernel * length / median * 1e-9;
 }
 
 std::string slowBlasWarning(const ComputeInfo& info) {

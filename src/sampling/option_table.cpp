@@ -44,7 +44,7 @@ const std::vector<SamplerParameter> kParameters{
     {"steer", &Options::steer, 0.0, 1.0, 1e6,
      "particle resampling after each step but the last two, by exp(-steer x the colliding fraction of each predicted path); 0 = off"},
     {"distilled", &Options::distilled, 0, 0, 0,
-     "the dense model's strategies sample from the distilled model fast.ckpt (ddp distill), which needs fewer passes"},
+     "the dense model's strategies sample from the distilled model fast.ckpt of the model directory (ddp distill; tried, not shipped)"},
     {"seed", &Options::seed, 0, 0, 0, "random seed (DdpPlanner: drawn from ompl::RNG; its batch b uses seed + b)"},
 };
 
@@ -71,12 +71,23 @@ SamplerOptions generalOptions() {
   return o;
 }
 
+SamplerOptions fastOptions() {
+  SamplerOptions o;
+  o.guidance_scale = 1.0;  // the conditioned pass alone: one pass of n a step
+  o.late_guidance_scale = 1.0;
+  o.steps = 6;
+  o.harmonize = 1;
+  return o;
+}
+
 const std::vector<SamplerPreset> kPresets{
     {"default", "the sampler's defaults: ddp plan, ddp eval, ddp bench, DdpPlanner", SamplerOptions{}},
     {"paper", "the paper's open-loop studies (ddp report): w = 1.2 throughout, every sample denoised on its own", paperOptions()},
     {"loop", "the closed loop (ddp run, ddp experiment): best of n by dense return, no particle resampling", loopOptions()},
     {"general", "a model of any scene (models/general; DdpPlanner's default with one): a light collision cost, w_c 0.003 below 1.5 cm",
      generalOptions()},
+    {"fast", "fewer passes: no guidance (w = 1, one pass a step), 6 steps with 1 harmonizing pass; about 7x faster, less valid in wall",
+     fastOptions()},
 };
 
 }  // namespace

@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/tiny_model.h"
+#include "ompl_ddp/planner/sampler_parameters.h"
+#include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/util/atomic_file.h"
 
 using namespace ompl_ddp::testing;
@@ -399,4 +401,37 @@ TEST(CliDistill, TheStudentLearnsTheTeachersPathsAndPlansAsFastCkpt) {
                      " --train-steps 0"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("--train-steps"), std::string::npos) << r.output;
+}
+
+// The presets beside the option table: each is the defaults with its named changes, --preset
+// starts a command from one (the fast one runs 11 passes of n paths: w = 1 is one pass), and an
+// unknown name is refused with the known ones listed.
+TEST(Presets, EachChangesOnlyItsOptionsAndFastRunsElevenSinglePasses) {
+  namespace s = ompl_ddp::sampling;
+  const s::SamplerOptions d;
+  EXPECT_EQ(nlohmann::json(s::samplerPreset("default").options).dump(), nlohmann::json(d).dump());
+  const s::SamplerOptions& fast = s::samplerPreset("fast").options;
+  EXPECT_EQ(fast.steps, 6);
+  EXPECT_EQ(fast.harmonize, 1);
+  EXPECT_EQ(fast.guidance_scale, 1.0);
+  EXPECT_EQ(fast.late_guidance_scale, 1.0);
+  EXPECT_EQ(fast.horizon, d.horizon);
+  const s::SamplerOptions& general = s::samplerPreset("general").options;
+  EXPECT_EQ(general.cost_weight_collision.value_or(-1), 0.003);
+  EXPECT_EQ(general.collision_margin, 0.015);
+  EXPECT_EQ(general.steps, d.steps);
+  EXPECT_FALSE(s::samplerPreset("loop").options.prefer_short);
+  EXPECT_EQ(s::samplerPreset("paper").options.guidance_scale, 1.2);
+
+  auto r = runCommand(ddp("plan --scene " + sourcePath("config/scenes/scn1.yaml") + " --models " + tinyModels().dir +
+                          " --query across --preset fast --horizon 32 --samples 3 --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["steps"], 6);
+  EXPECT_EQ(j["profile"]["network_passes"], 11);  // 6 steps, 1 harmonizing pass each but the last
+  EXPECT_EQ(j["profile"]["network_paths"], 33);   // n = 3 a pass: no second, unconditioned half
+  r = runCommand(ddp("plan --scene " + sourcePath("config/scenes/scn1.yaml") + " --models " + tinyModels().dir +
+                     " --query across --preset quick"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("known: default, paper, loop, general, fast"), std::string::npos) << r.output;
 }

@@ -7,7 +7,7 @@
 using namespace ompl_ddp::model;
 
 // The set-up installs OpenBLAS and libtorch must load it: on the reference BLAS every matrix
-// product, and so training and planning, runs several times slower (README, "Speed").
+// product, and so training and planning, runs several times slower (docs/SPEED.md).
 TEST(Compute, LibtorchLoadsOpenBlasNotTheReferenceBlas) {
   const ComputeInfo info = computeInfo();
   ASSERT_FALSE(info.blas_library.empty()) << "no library in the process provides sgemm_";
@@ -43,4 +43,13 @@ TEST(Compute, MatmulTimingIsPositiveAndRefusesBadSizes) {
   EXPECT_GT(gflops, 0);
   EXPECT_THROW(measureMatmulGflops(0, 3), std::invalid_argument);
   EXPECT_THROW(measureMatmulGflops(64, 0), std::invalid_argument);
+}
+
+TEST(Compute, ConvolutionTimingIsPositiveAndRefusesBadSizes) {
+  const double gflops = measureConv1dGflops(2, 16, 33, 5, 3);
+  EXPECT_TRUE(std::isfinite(gflops));
+  EXPECT_GT(gflops, 0);
+  EXPECT_THROW(measureConv1dGflops(0, 16, 33, 5, 3), std::invalid_argument);
+  EXPECT_THROW(measureConv1dGflops(2, 16, 33, 0, 3), std::invalid_argument);
+  EXPECT_THROW(measureConv1dGflops(2, 16, 33, 5, 0), std::invalid_argument);
 }

@@ -316,3 +316,17 @@ TEST(Trainer, FreePauseAtTheStartLeavesLateUnmarked) {
   EXPECT_FALSE(known[0][0].narrow(0, 2, L - 2).any().item<bool>());
   EXPECT_TRUE(torch::allclose(x[0].select(1, L - 1), td.x0[0].select(1, L - 1), 1e-5, 1e-6));
 }
+
+// The FLOP count of a pass: each convolution weight is one multiply-add per state of the path,
+// each linear weight one per path, so the count is 2 x (3-D weights x states + 2-D weights).
+TEST(Network, FlopsPerPathCountTheMultiplyAddsOfEveryWeight) {
+  const auto m = model::DiffusionModel::load(tinyModels().dir + "/dense.ckpt");
+  double conv = 0, linear = 0;
+  for (const auto& p : m->impl().net->named_parameters()) {
+    if (p.value().dim() == 3) conv += static_cast<double>(p.value().numel());
+    if (p.value().dim() == 2) linear += static_cast<double>(p.value().numel());
+  }
+  ASSERT_GT(conv, 0);
+  for (int states : {1, 33, 129}) EXPECT_DOUBLE_EQ(m->flopsPerPath(states), 2 * (conv * states + linear)) << states;
+  EXPECT_THROW(m->flopsPerPath(0), std::invalid_argument);
+}

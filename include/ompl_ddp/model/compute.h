@@ -41,6 +41,11 @@ void setComputeThreads(int n);
 /// the median of `repeats` timed products after one warm-up. Throws std::invalid_argument for
 /// n < 1 or repeats < 1.
 double measureMatmulGflops(int n = 1024, int repeats = 5);
+/// GFLOP/s of a float32 1-D convolution through torch::conv1d: `batch` signals of `channels`
+/// channels and `length` samples, `channels` filters of `kernel` taps, padded to keep the
+/// length (the Eq-Net's layer shape); the median of `repeats` after one warm-up. Throws
+/// std::invalid_argument for a non-positive size.
+double measureConv1dGflops(int batch, int channels, int length, int kernel, int repeats = 5);
 
 /// A one-line warning when the loaded BLAS is the reference one, else "". Names the package
 /// to install and the update-alternatives command that selects it.

@@ -77,6 +77,12 @@ public:
   /// geometry for a ModelScope::Scene model, one whose workspace leaves the training workspace
   /// for a ModelScope::Workspace model.
   void checkScene(const scene::Scene& scene) const;
+  /// Floating-point operations of one pass of the network over one path of `states` states:
+  /// two per multiply-add of every convolution and linear layer (normalisations, activations
+  /// and the scene features' interpolation not counted). Exact for the Eq-Net, whose
+  /// convolutions all run at the path's length; an upper bound for the U-Net, whose deeper
+  /// levels are shorter. Throws std::invalid_argument for states < 1.
+  double flopsPerPath(int states) const;
 
   struct Impl;  // the libtorch network; defined in src/model/torch_model.h
   Impl& impl() const { return *impl_; }

@@ -2,9 +2,9 @@
 // teacher (the scene's dense model with the sampler's defaults: 12 steps with 3 harmonizing
 // passes, guidance in two parts, particle resampling) plans random queries; its valid paths,
 // labelled by the scene, become the data of a student that starts from the teacher's weights
-// and learns those paths with both ends known as the sampler pins them. Its paths no longer
-// need the guidance's second pass nor the harmonizing passes: the fast queries of
-// docs/SAMPLING.md ("Fast queries").
+// and learns those paths with both ends known as the sampler pins them. Measured on scn1, the
+// student was no better than its teacher at the same passes (models/README.md, "Fast
+// queries"): no shipped model is distilled.
 #pragma once
 
 #include <cstdint>

@@ -51,7 +51,8 @@ struct SamplerPreset {
 /// "default": SamplerOptions{}, what `ddp plan`, `ddp eval` and DdpPlanner use. "paper": the
 /// sampler of the paper's open-loop studies (`ddp report`). "loop": the closed loop's (`ddp
 /// run`, `ddp experiment`). "general": a model of any scene's (models/general), which
-/// DdpPlanner starts from with such a model. Why each differs: docs/SAMPLING.md, "Presets".
+/// DdpPlanner starts from with such a model. "fast": 12 network passes instead of 45, at
+/// measured costs in quality. Why each differs: docs/SAMPLING.md, "Presets".
 const std::vector<SamplerPreset>& samplerPresets();
 /// The preset of that name; throws std::invalid_argument listing the known names.
 const SamplerPreset& samplerPreset(const std::string& name);
