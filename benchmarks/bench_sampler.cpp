@@ -6,7 +6,8 @@
 // query reports its network passes, the paths through the network, the FLOPs of those passes
 // (model::DiffusionModel::flopsPerPath) and the GFLOP/s they ran at in the network's own time; peak/ measures this
 // machine's float32 matrix product and the Eq-Net's convolution through libtorch, the ceiling
-// those GFLOP/s are a fraction of (docs/SPEED.md).
+// those GFLOP/s are a fraction of (docs/SPEED.md); encoding/ the general model's scene
+// encoding of a validity checker (docs/GENERAL.md).
 // Run: build/benchmarks/bench_sampler [--benchmark_repetitions=5] [--benchmark_filter=query/]
 // Environment: OMPL_DDP_MODELS (default models/scn1), OMPL_DDP_SCENE (default config/scenes/scn1.yaml).
 #include <benchmark/benchmark.h>
@@ -14,7 +15,11 @@
 #include <cstdlib>
 #include <memory>
 
+#include <ompl/base/spaces/SE3StateSpace.h>
+
 #include "ompl_ddp/model/compute.h"
+#include "ompl_ddp/planner/validity_scene.h"
+#include "ompl_ddp/scene/distance_grid.h"
 #include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/sampling/sampler.h"
 
@@ -100,6 +105,43 @@ void peakConv(benchmark::State& state) {
   state.counters["GFLOP/s"] = g;
 }
 
+// The general model's scene encoding, once per problem (docs/GENERAL.md): the scene read from
+// a validity checker (a lambda's block and ball) on the model's 1 cm grid, then its distance
+// grid from the FCL world of those boxes.
+std::shared_ptr<ompl::base::SpaceInformation> lambdaSpace() {
+  auto space = std::make_shared<ompl::base::SE3StateSpace>();
+  ompl::base::RealVectorBounds bounds(3);
+  bounds.setLow(0, 0.3), bounds.setHigh(0, 0.5);
+  bounds.setLow(1, -0.25), bounds.setHigh(1, 0.25);
+  bounds.setLow(2, 0.3), bounds.setHigh(2, 0.6);
+  space->setBounds(bounds);
+  auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+  si->setStateValidityChecker([](const ompl::base::State* st) {
+    const auto* p = st->as<ompl::base::SE3StateSpace::StateType>();
+    const bool block = p->getX() >= 0.3 && p->getX() <= 0.5 && p->getY() >= -0.05 && p->getY() <= 0.05 && p->getZ() <= 0.45;
+    const double dx = p->getX() - 0.4, dy = p->getY() - 0.15, dz = p->getZ() - 0.5;
+    return !block && dx * dx + dy * dy + dz * dz >= 0.03 * 0.03;
+  });
+  si->setup();
+  return si;
+}
+
+void encodeFromChecker(benchmark::State& state) {
+  const auto si = lambdaSpace();
+  std::size_t boxes = 0;
+  for (auto _ : state) boxes = planner::sceneFromValidityChecker(*si, 0.01).obstacles.size();
+  state.counters["boxes"] = static_cast<double>(boxes);
+}
+
+void encodeDistanceGrid(benchmark::State& state) {
+  const auto si = lambdaSpace();
+  const scene::CollisionWorld world(planner::sceneFromValidityChecker(*si, 0.01));
+  for (auto _ : state) {
+    const auto grid = scene::DistanceGrid::fromWorld(world, world.scene().workspace_min, world.scene().workspace_max, 0.01);
+    benchmark::DoNotOptimize(&grid);
+  }
+}
+
 void add(const std::string& name, const Query& q, int iterations = 0) {
   auto* b = benchmark::RegisterBenchmark(name.c_str(), planQuery, q)->Unit(benchmark::kMillisecond)->UseRealTime();
   if (iterations > 0) b->Iterations(iterations);
@@ -135,6 +177,8 @@ int main(int argc, char** argv) {
     q.samples = n;
     add("samples/cfg-dense/n:" + std::to_string(n), q);
   }
+  benchmark::RegisterBenchmark("encoding/scene-from-validity-checker", encodeFromChecker)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("encoding/distance-grid", encodeDistanceGrid)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("peak/matmul:1024", peakMatmul)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
   benchmark::RegisterBenchmark("peak/conv1d:64ch-k5", peakConv)->Args({10, 129})->Args({64, 1024})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
   benchmark::RunSpecifiedBenchmarks();
