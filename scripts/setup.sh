@@ -83,7 +83,7 @@ cmake --build build-asan -j "$jobs"
   LSAN_OPTIONS=suppressions=$root/scripts/lsan.supp ctest --output-on-failure -j "$jobs" --timeout 600) || status=1
 
 # 3. libFuzzer harnesses (clang), each run for a short fixed time; any crash, leak or
-#    sanitizer report fails. Longer runs: see the README.
+#    sanitizer report fails. Longer runs: docs/HARDENING.md ("Fuzzing").
 echo "== 3/3 fuzzing (build-fuzz/: clang, libFuzzer + ASan + UBSan, ${OMPL_DDP_FUZZ_SECONDS:-30} s per harness)"
 if [ ! -f build-fuzz/CMakeCache.txt ]; then
   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOMPL_DDP_FUZZ=ON \

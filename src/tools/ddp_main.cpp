@@ -1,5 +1,5 @@
 // `ddp`: the command-line front end of ompl_ddp. Each subcommand parses its flags and calls
-// one library function; see `ddp --help` and the README.
+// one library function; see `ddp --help` and docs/ (the README links each page).
 #include <cstdio>
 #include <exception>
 #include <string>

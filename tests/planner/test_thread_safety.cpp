@@ -3,7 +3,7 @@
 // loaded model must be able to run at once and give what they give alone with the same seeds.
 //
 // Not under ThreadSanitizer: libtorch's OpenMP runtime (libgomp) is not instrumented, and TSan
-// reports its internal synchronisation as races (documented in the README's hardening section).
+// reports its internal synchronisation as races (docs/HARDENING.md, "Thread safety").
 // The shared model is read-only after loading; each call has its own random stream.
 #include <gtest/gtest.h>
 

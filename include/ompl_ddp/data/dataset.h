@@ -1,6 +1,6 @@
 // The straight-line data set the model learns from: N straight end-effector paths between
 // poses drawn uniformly in the workspace, each state labelled with its dense and sparse
-// reward and each path with its discounted returns. File format: an .npz archive (see README)
+// reward and each path with its discounted returns. File format: an .npz archive (docs/SCENES.md, "The straight-line data set")
 // written atomically.
 #pragma once
 

@@ -1,6 +1,6 @@
 // Scene files: the workspace, the obstacles (boxes, spheres, triangle meshes from STL/OBJ/PLY/DAE
 // files, octomaps from .bt/.ot files) and named start/goal queries, read from YAML in the format
-// documented in the README. Every error names the file, the field and the offending value.
+// documented in docs/SCENES.md ("Scene files"). Every error names the file, the field and the offending value.
 #pragma once
 
 #include <cstdint>
