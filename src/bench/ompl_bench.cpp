@@ -80,6 +80,7 @@ void checkOptions(const OmplBenchOptions& o) {
   for (const auto& p : o.planners) planner::parsePlannerList(p);  // each must be known
   sampling::validate(o.sampler);
   planner::validate(o.mix);
+  o.clearance.validate();
 }
 
 // The scene's queries (all, or those named), or crossing queries drawn in the world of the
@@ -191,7 +192,7 @@ struct BenchSetup {
   const std::vector<scene::Query>& queries;
   const std::vector<double>& shortest;
   og::SimpleSetup& ss;
-  std::shared_ptr<ob::PathLengthOptimizationObjective> objective;
+  ob::OptimizationObjectivePtr objective;
 };
 
 // The record of the run that has just ended, whose metrics are also added to the run's entry
@@ -253,6 +254,9 @@ void addExperimentParameters(ompl::tools::Benchmark& b, const OmplBenchOptions& 
   b.addExperimentParameter("anytime", "BOOLEAN", o.anytime ? "1" : "0");
   b.addExperimentParameter("margin", "REAL", ompl::toString(o.margin));
   b.addExperimentParameter("simplifier", "VARCHAR(16)", planner::toString(o.simplifier));
+  b.addExperimentParameter("objective", "VARCHAR(16)", planner::toString(o.objective));
+  b.addExperimentParameter("clearance_weight", "REAL", ompl::toString(o.objective == planner::Objective::Clearance ? o.clearance.weight : 0.0));
+  b.addExperimentParameter("clearance_reference", "REAL", ompl::toString(o.clearance.reference));
 }
 
 // Every planner's runs on every query, one experiment, appended to result.runs. Benchmark runs
@@ -322,7 +326,7 @@ OmplBenchResult runOmplBenchmark(const OmplBenchOptions& o) {
   planner::useScene(ss.getSpaceInformation(), world, o.margin);
   // An explicit objective, shared by all planners: RRT* would otherwise store its default in
   // the problem definition and change how PRM, set up after it, terminates.
-  const auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(ss.getSpaceInformation());
+  const ob::OptimizationObjectivePtr objective = planner::makeObjective(ss.getSpaceInformation(), o.objective, o.clearance);
   ss.setOptimizationObjective(objective);
 
   OmplBenchResult result;
@@ -371,8 +375,8 @@ nlohmann::json benchPathsJson(const OmplBenchResult& r) {
 
 namespace {
 
-// The reference cost of each query for the anytime comparison: the best any RRT* variant
-// reached in any run.
+// The reference cost of each query for the anytime comparison: the best any anytime planner
+// (RRT*, Informed RRT*, BIT*, seeded or not) reached in any run.
 std::map<int, double> bestAnytimeCosts(const OmplBenchResult& r) {
   std::map<int, double> best;
   for (const auto& run : r.runs) {
@@ -511,7 +515,7 @@ std::string formatBenchTable(const OmplBenchResult& r) {
          "of the path resampled every 1 cm, over the squared step; about the sum of the squared turning angles, 0 for "
          "a straight line). *Cost*: the path length RRT* optimises ("
       << (r.position_only ? "translation" : "SE(3): translation + rotation angle")
-      << "). *Reached 5 %*: runs whose cost came within 5 % of the best cost any RRT* variant reached on that query, and "
+      << "). *Reached 5 %*: runs whose cost came within 5 % of the best cost any anytime planner (RRT*, Informed RRT*, BIT*, seeded or not) reached on that query, and "
          "the median time at which they first did. *Valid diffusion paths*: sampled diffusion paths that the validity "
          "checker and motion validator accept all the way to the goal, over all runs.\n";
   return out.str();

@@ -15,6 +15,7 @@ ompl_ddp_library(ompl_ddp_planner
   diffusion_seed.cpp
   planner_factory.cpp
   validity_scene.cpp
+  objectives.cpp
 )
 # OMPL's CMake config gives variables, no target.
 target_include_directories(ompl_ddp_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})

@@ -9,6 +9,8 @@
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 
 #include "ompl_ddp/planner/ddp_planner.h"
@@ -27,6 +29,20 @@ constexpr const char* kDdpPrefix = "ddp-";
 bool contains(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
+
+// BIT* whose only progress property is its best cost. OMPL's Benchmark reads the progress
+// properties from another thread while the planner runs; BIT*'s vertex and sample counts walk
+// its nearest-neighbour structure, which the planner changes meanwhile (a crash in SE(3) here),
+// whereas the best cost is one number.
+class ProgressSafeBITstar : public og::BITstar {
+public:
+  explicit ProgressSafeBITstar(const ob::SpaceInformationPtr& si) : og::BITstar(si) {
+    setUseKNearest(false);  // the r-disc version, the one OMPL names BITstar
+    for (auto it = plannerProgressProperties_.begin(); it != plannerProgressProperties_.end();) {
+      it = it->first == "best cost DOUBLE" ? std::next(it) : plannerProgressProperties_.erase(it);
+    }
+  }
+};
 
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
@@ -47,14 +63,20 @@ const std::vector<std::string>& classicPlannerNames() {
   return names;
 }
 
+const std::vector<std::string>& optimizingPlannerNames() {
+  static const std::vector<std::string> names{"InformedRRTstar", "BITstar"};
+  return names;
+}
+
 const std::vector<std::string>& seededPlannerNames() {
-  static const std::vector<std::string> names{"RRTstar-seeded", "PRM-seeded"};
+  static const std::vector<std::string> names{"RRTstar-seeded", "InformedRRTstar-seeded", "PRM-seeded"};
   return names;
 }
 
 std::vector<std::string> plannerNames() {
   std::vector<std::string> out = ddpPlannerNames();
   out.insert(out.end(), classicPlannerNames().begin(), classicPlannerNames().end());
+  out.insert(out.end(), optimizingPlannerNames().begin(), optimizingPlannerNames().end());
   out.insert(out.end(), seededPlannerNames().begin(), seededPlannerNames().end());
   return out;
 }
@@ -72,7 +94,10 @@ bool isClassicPlanner(const std::string& name) { return contains(classicPlannerN
 
 bool needsModels(const std::string& name) { return isDdpPlanner(name) || contains(seededPlannerNames(), name); }
 
-bool isAnytime(const std::string& name) { return name == "RRTstar" || name == "RRTstar-seeded"; }
+bool isAnytime(const std::string& name) {
+  return name == "RRTstar" || name == "RRTstar-seeded" || name == "InformedRRTstar" || name == "InformedRRTstar-seeded" ||
+         name == "BITstar";
+}
 
 std::vector<std::string> parsePlannerList(const std::string& list) {
   const std::vector<std::string> known = plannerNames();
@@ -95,6 +120,8 @@ std::vector<std::string> parsePlannerList(const std::string& list) {
       addAll(ddpPlannerNames());
     } else if (item == "classic") {
       addAll(classicPlannerNames());
+    } else if (item == "optimizing") {
+      addAll(optimizingPlannerNames());
     } else if (item == "seeded") {
       addAll(seededPlannerNames());
     } else if (item == "RRT*") {
@@ -105,7 +132,7 @@ std::vector<std::string> parsePlannerList(const std::string& list) {
       add(kDdpPrefix + item);
     } else {
       throw std::invalid_argument("unknown planner \"" + item + "\" (known: " + joined(known) +
-                                  "; or all, ddp, classic, seeded; DDP strategies may omit the ddp- prefix)");
+                                  "; or all, ddp, classic, optimizing, seeded; DDP strategies may omit the ddp- prefix)");
     }
   }
   if (out.empty()) throw std::invalid_argument("no planner given");
@@ -171,12 +198,33 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
     p = std::make_shared<og::PRM>(si);
   } else if (name == "RRTConnect") {
     p = std::make_shared<og::RRTConnect>(si);
+  } else if (name == "InformedRRTstar") {
+    p = std::make_shared<og::InformedRRTstar>(si);
+  } else if (name == "BITstar") {
+    if (si->getStateSpace()->getType() != ob::STATE_SPACE_REAL_VECTOR) {
+      // Measured with OMPL 1.5: in SE(3) BIT* found no path in 1 s and then did not return from
+      // its second query of a benchmark.
+      throw std::invalid_argument("planner BITstar plans positions only here (ddp bench --position-only): in SE(3) OMPL's BIT* "
+                                  "did not return from its second query");
+    }
+    p = std::make_shared<ProgressSafeBITstar>(si);
   } else {
     sampling::SamplerOptions options = models.options;
     options.strategy = models.seed_strategy;
     auto cache = std::make_shared<DiffusionBatchCache>(si, models.sampler, options);
     if (name == "RRTstar-seeded") {
       p = std::make_shared<SeededRRTstar>(si, cache, models.mix);
+    } else if (name == "InformedRRTstar-seeded") {
+      // Informed RRT*'s settings (ompl::geometric::InformedRRTstar's constructor): the seed
+      // is its first solution, so the informed set shrinks to the seed's ellipsoid at once.
+      auto rrt = std::make_shared<SeededRRTstar>(si, cache, models.mix);
+      rrt->setAdmissibleCostToCome(true);
+      rrt->setInformedSampling(true);
+      rrt->setTreePruning(true);
+      rrt->setPrunedMeasure(true);
+      rrt->setNewStateRejection(false);
+      rrt->setSampleRejection(false);
+      p = rrt;
     } else {
       p = std::make_shared<SeededPRM>(si, cache, models.mix);
     }

@@ -19,6 +19,8 @@ namespace {
 struct BenchFlags {
   std::string scene, models, planners = "all", out, table, paths, seed_strategy = "cg";
   std::string simplifier = planner::toString(planner::kDefaultSimplifier);
+  std::string objective = "length";
+  planner::ClearanceTerm clearance;
   std::vector<std::string> queries;
   int crossing_queries = 0;
   std::uint64_t query_seed = 1;
@@ -37,7 +39,8 @@ void addProblemFlags(CLI::App* cmd, BenchFlags& f) {
   cmd->add_option("--models", f.models, "Directory with dense.ckpt and sparse.ckpt (DDP and seeded planners)");
   cmd->add_option("--planners", f.planners,
                   "Comma-separated: ddp-cfg-dense ddp-cfg-sparse ddp-cg ddp-cfg-dense+cg ddp-cfg-sparse+cg (or without "
-                  "ddp-), RRT RRTstar PRM RRTConnect RRTstar-seeded PRM-seeded, or all, ddp, classic, seeded")
+                  "ddp-), RRT RRTstar PRM RRTConnect InformedRRTstar BITstar RRTstar-seeded InformedRRTstar-seeded PRM-seeded, or all, "
+                  "ddp, classic, optimizing, seeded")
       ->capture_default_str();
   cmd->add_option("--time", f.time, "Seconds per run")->check(positiveNumber())->capture_default_str();
   cmd->add_option("--runs", f.runs, "Runs per planner and query")->check(positiveNumber())->capture_default_str();
@@ -53,6 +56,17 @@ void addProblemFlags(CLI::App* cmd, BenchFlags& f) {
   cmd->add_option("--simplifier", f.simplifier,
                   "How every solution path is simplified after its run: max (PathSimplifier::simplifyMax) or shortcut")
       ->check(CLI::IsMember({"max", "shortcut"}))
+      ->capture_default_str();
+  cmd->add_option("--objective", f.objective,
+                  "Every planner's objective: length, or clearance (length + weight x the clearance shortfall, docs/PLANNER.md)")
+      ->check(CLI::IsMember({"length", "clearance"}))
+      ->capture_default_str();
+  cmd->add_option("--clearance-weight", f.clearance.weight, "With --objective clearance: the weight w of the clearance term")
+      ->check(numberIn(0, 100))
+      ->capture_default_str();
+  cmd->add_option("--clearance-reference", f.clearance.reference,
+                  "With --objective clearance: the clearance (m) beyond which a state costs nothing extra")
+      ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();
   cmd->add_option("--table", f.table, "Also write the markdown summary to this file");
   cmd->add_option("--paths", f.paths, "Also write every run's solution path as JSON (for `ddp view --bench`)");
@@ -94,6 +108,8 @@ bench::OmplBenchOptions benchOptions(BenchFlags& f) {
   o.query_seed = f.query_seed;
   o.vary_orientation = !f.same_orientation;
   o.simplifier = planner::simplifierFromString(f.simplifier);
+  o.objective = planner::objectiveFromString(f.objective);
+  o.clearance = f.clearance;
   o.time = f.time;
   o.runs = f.runs;
   o.out = f.out;

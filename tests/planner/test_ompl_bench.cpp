@@ -12,6 +12,7 @@
 #include "../support/tiny_model.h"
 #include "ompl_ddp/bench/ompl_bench.h"
 #include "ompl_ddp/planner/planner_factory.h"
+#include "ompl_ddp/planner/seeded_rrtstar.h"
 #include "ompl_ddp/planner/state_space.h"
 #include "ompl_ddp/sampling/quality.h"
 #include "ompl_ddp/util/format.h"
@@ -37,12 +38,14 @@ TEST(OmplBench, PlannerListsExpandAndUnknownNamesAreRefused) {
   EXPECT_EQ(planner::parsePlannerList("cfg-dense, RRTstar,ddp-cg,RRTstar"),
             (std::vector<std::string>{"ddp-cfg-dense", "RRTstar", "ddp-cg"}));
   EXPECT_EQ(planner::parsePlannerList("classic,seeded"),
-            (std::vector<std::string>{"RRT", "RRTstar", "PRM", "RRTConnect", "RRTstar-seeded", "PRM-seeded"}));
-  EXPECT_EQ(planner::parsePlannerList("all").size(), 11u);
+            (std::vector<std::string>{"RRT", "RRTstar", "PRM", "RRTConnect", "RRTstar-seeded", "InformedRRTstar-seeded", "PRM-seeded"}));
+  EXPECT_EQ(planner::parsePlannerList("optimizing,seeded"),
+            (std::vector<std::string>{"InformedRRTstar", "BITstar", "RRTstar-seeded", "InformedRRTstar-seeded", "PRM-seeded"}));
+  EXPECT_EQ(planner::parsePlannerList("all").size(), 14u);
   EXPECT_EQ(planner::parsePlannerList("ddp").size(), 5u);
   try {
     planner::parsePlannerList("RRT,BIT*");
-    FAIL() << "BIT* is not benchmarked";
+    FAIL() << "BIT* is not a planner's name (BITstar is)";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("\"BIT*\""), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("RRTstar-seeded"), std::string::npos) << e.what();
@@ -62,6 +65,24 @@ TEST(PlannerFactory, MakesEveryPlannerByItsNameAndRefusesWhatItCannotMake) {
   }
   EXPECT_EQ(planner::ddpStrategy("ddp-cfg-sparse+cg"), sampling::Strategy::CfgSparseCg);
   EXPECT_TRUE(planner::isAnytime("RRTstar-seeded"));
+  EXPECT_TRUE(planner::isAnytime("InformedRRTstar-seeded"));
+  EXPECT_TRUE(planner::isAnytime("BITstar"));
+  EXPECT_FALSE(planner::isAnytime("PRM-seeded"));
+  // The seeded Informed RRT* is SeededRRTstar with Informed RRT*'s settings.
+  const auto informed = std::dynamic_pointer_cast<planner::SeededRRTstar>(planner::makePlanner("InformedRRTstar-seeded", si, models));
+  ASSERT_NE(informed, nullptr);
+  EXPECT_TRUE(informed->getInformedSampling());
+  EXPECT_TRUE(informed->getTreePruning());
+  EXPECT_TRUE(informed->getAdmissibleCostToCome());
+  EXPECT_FALSE(informed->getSampleRejection());
+  // BIT* plans positions only: in SE(3) it is refused with the reason.
+  const auto se3 = std::make_shared<ompl::base::SpaceInformation>(planner::makeSE3Space(scene));
+  try {
+    planner::makePlanner("BITstar", se3);
+    FAIL() << "BITstar made in SE(3)";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--position-only"), std::string::npos) << e.what();
+  }
   EXPECT_FALSE(planner::needsModels("RRTConnect"));
   EXPECT_EQ(planner::parsePlannerList("RRT*"), (std::vector<std::string>{"RRTstar"}));
   EXPECT_THROW(planner::makePlanner("BIT*", si), std::invalid_argument);
@@ -257,6 +278,9 @@ TEST(OmplBench, UnusableArgumentsAreRefusedWithTheirFlag) {
       {"--planners RRT --queries 0", "--queries: must be in [1, 10000], got 0"},
       {"--planners RRT --queries 3 --query across", "--query excludes --queries"},
       {"--planners RRT --simplifier smooth", "--simplifier: smooth not in {max,shortcut}"},
+      {"--planners RRT --objective time", "--objective: time not in {length,clearance}"},
+      {"--planners RRT --objective clearance --clearance-weight -1", "--clearance-weight: must be in [0, 100], got -1"},
+      {"--planners RRT --objective clearance --clearance-reference 0", "--clearance-reference"},
   };
   for (const Case& c : cases) {
     const auto r = runCommand(base + " " + c.args);

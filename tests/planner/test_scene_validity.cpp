@@ -6,6 +6,7 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "ompl_ddp/planner/objectives.h"
 #include "ompl_ddp/planner/scene_validity.h"
 #include "ompl_ddp/planner/state_space.h"
 #include "planner_fixture.h"
@@ -131,4 +132,43 @@ TEST(SceneValidity, AMarginMakesStatesAndMotionsCloserThanItInvalid) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("margin must be >= 0 m, got -1"), std::string::npos) << e.what();
   }
+}
+
+// The clearance-aware objective in closed form: a motion of length d between states of
+// penalties p1 and p2 costs d (1 + w (p1 + p2) / 2), p = max(0, 1 - c / reference)^2; never
+// less than the length; weight 0 is path length; bad settings refused by name.
+TEST(ClearanceObjective, CostsTheLengthTimesOnePlusTheWeightedShortfallAndNeverLessThanTheLength) {
+  auto ss = makeSetup(true);  // positions: distance is the Euclidean one
+  const auto& si = ss->getSpaceInformation();
+  planner::ClearanceTerm term;
+  term.weight = 2.0;
+  term.reference = 0.1;
+  const planner::ClearanceLengthObjective objective(si, term);
+  const auto a = stateAt(si, {0.35, 0.0, 0.47});  // 2 cm above the box: p = (1 - 0.2)^2 = 0.64
+  const auto b = stateAt(si, {0.40, 0.0, 0.47});
+  const auto far = stateAt(si, {0.40, 0.0, 0.58});  // 13 cm above: beyond the reference, p = 0
+  EXPECT_NEAR(objective.penalty(a.get()), 0.64, 1e-9);
+  EXPECT_NEAR(objective.penalty(far.get()), 0.0, 1e-12);
+  EXPECT_NEAR(objective.motionCost(a.get(), b.get()).value(), 0.05 * (1 + 2.0 * 0.64), 1e-9);
+  EXPECT_NEAR(objective.motionCost(b.get(), far.get()).value(), 0.11 * (1 + 2.0 * 0.32), 1e-9);
+  ompl::RNG rng(3);
+  ob::ScopedState<> s1(si), s2(si);
+  for (int i = 0; i < 200; ++i) {
+    si->allocStateSampler()->sampleUniform(s1.get());
+    si->allocStateSampler()->sampleUniform(s2.get());
+    EXPECT_GE(objective.motionCost(s1.get(), s2.get()).value(), si->distance(s1.get(), s2.get()) - 1e-12);
+  }
+  const auto length = planner::makeObjective(si, planner::Objective::Clearance, planner::ClearanceTerm{0.0, 0.1});
+  EXPECT_NEAR(length->motionCost(a.get(), b.get()).value(), 0.05, 1e-12);
+  EXPECT_TRUE(planner::makeObjective(si, planner::Objective::Length)->isSatisfied(ob::Cost(1e9)));  // infinite threshold
+  EXPECT_EQ(planner::objectiveFromString("clearance"), planner::Objective::Clearance);
+  EXPECT_THROW(planner::objectiveFromString("time"), std::invalid_argument);
+  try {
+    planner::ClearanceTerm{-1.0, 0.1}.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("clearance weight must be in [0, 100], got -1"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((planner::ClearanceTerm{1.0, 0.0}.validate()), std::invalid_argument);
+  EXPECT_THROW((planner::ClearanceTerm{1.0, std::nan("")}.validate()), std::invalid_argument);
 }

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ompl_ddp/geometry/path.h"
+#include "ompl_ddp/planner/objectives.h"
 #include "ompl_ddp/planner/planner_factory.h"
 #include "ompl_ddp/planner/scene_validity.h"
 #include "ompl_ddp/sampling/sampler.h"
@@ -54,6 +55,11 @@ struct OmplBenchOptions {
   /// the intermediate-solution callback); false gives them an infinite cost threshold so
   /// that they stop at their first solution.
   bool anytime{true};
+  /// Every planner's optimisation objective (planner::makeObjective): path length, or path
+  /// length with the clearance term. Costs, the anytime planners' optimisation and the time to
+  /// within 5 % of the best cost are of this objective.
+  planner::Objective objective{planner::Objective::Length};
+  planner::ClearanceTerm clearance;
   bool position_only{false};  ///< plan in RealVectorStateSpace(3) instead of SE(3)
   bool progress{true};        ///< a line per planner on stderr
   std::string device{"cpu"};

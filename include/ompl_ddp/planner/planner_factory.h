@@ -21,7 +21,10 @@ namespace ompl_ddp::planner {
 std::vector<std::string> ddpPlannerNames();
 /// "RRT", "RRTstar", "PRM", "RRTConnect".
 const std::vector<std::string>& classicPlannerNames();
-/// "RRTstar-seeded", "PRM-seeded".
+/// OMPL's optimising planners beyond RRT*: "InformedRRTstar", "BITstar".
+const std::vector<std::string>& optimizingPlannerNames();
+/// "RRTstar-seeded", "InformedRRTstar-seeded" (SeededRRTstar with Informed RRT*'s settings:
+/// informed sampling, tree pruning, admissible cost-to-come), "PRM-seeded".
 const std::vector<std::string>& seededPlannerNames();
 /// All of the above, in that order.
 std::vector<std::string> plannerNames();
@@ -35,11 +38,11 @@ sampling::Strategy ddpStrategy(const std::string& name);
 bool isClassicPlanner(const std::string& name);
 /// DDP and the seeded planners sample diffusion paths: they need the models.
 bool needsModels(const std::string& name);
-/// RRT* and its seeded form improve their solution for the whole time budget.
+/// RRT*, Informed RRT*, BIT* and the seeded RRT*s improve their solution for the whole time budget.
 bool isAnytime(const std::string& name);
 
 /// Comma-separated names: the known ones, a strategy without its "ddp-" prefix, "RRT*" for
-/// RRTstar, or the groups "ddp" (the five strategies), "classic", "seeded" and "all". Blanks
+/// RRTstar, or the groups "ddp" (the five strategies), "classic", "optimizing", "seeded" and "all". Blanks
 /// around names are ignored; duplicates are dropped, the order is kept. Throws
 /// std::invalid_argument naming an unknown entry and listing the known names, or for an empty list.
 std::vector<std::string> parsePlannerList(const std::string& list);

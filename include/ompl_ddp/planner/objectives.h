@@ -1,0 +1,50 @@
+// The planners' optimisation objectives: path length (OMPL's), or path length traded against
+// clearance, for a hand that should keep off the obstacles by more than the bare margin.
+#pragma once
+
+#include <string>
+
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+
+namespace ompl_ddp::planner {
+
+enum class Objective { Length, Clearance };
+
+const char* toString(Objective objective);
+/// "length" or "clearance"; std::invalid_argument naming the known ones otherwise.
+Objective objectiveFromString(const std::string& name);
+
+/// The clearance term's settings: J = ∫ (1 + weight · max(0, 1 − c(s) / reference)²) ds.
+struct ClearanceTerm {
+  double weight{1.0};       ///< in [0, 100]; 0 is path length
+  double reference{0.1};    ///< metres, in (0, 1]: clearance beyond it costs nothing extra
+  /// std::invalid_argument naming the field and the value when out of range.
+  void validate() const;
+};
+
+/**
+   Path length with a clearance term: a motion of length d between states a and b costs
+   d · (1 + weight · (p(a) + p(b)) / 2) with p(s) = max(0, 1 − c(s) / reference)², c the
+   SpaceInformation's clearance() (the trapezoid rule over the motion's ends). A path that runs
+   along the obstacles at the margin pays up to (1 + weight) per metre, one with `reference` of
+   clearance pays its length. Every cost is at least the path's length, so path length's
+   admissible heuristics and its informed sampler (Informed RRT*, BIT*) stay admissible: they
+   are inherited.
+*/
+class ClearanceLengthObjective : public ompl::base::PathLengthOptimizationObjective {
+public:
+  ClearanceLengthObjective(const ompl::base::SpaceInformationPtr& si, const ClearanceTerm& term);
+  ompl::base::Cost motionCost(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  /// p(s) of the formula above.
+  double penalty(const ompl::base::State* s) const;
+  const ClearanceTerm& term() const { return term_; }
+
+private:
+  ClearanceTerm term_;
+};
+
+/// The objective by kind (term used by Clearance only), with an infinite cost threshold.
+ompl::base::OptimizationObjectivePtr makeObjective(const ompl::base::SpaceInformationPtr& si, Objective objective,
+                                                   const ClearanceTerm& term = {});
+
+}  // namespace ompl_ddp::planner
