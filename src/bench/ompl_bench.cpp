@@ -182,6 +182,7 @@ void recordSimplified(og::SimpleSetup& ss, const OmplBenchOptions& o, const Eige
   run["simplified min clearance REAL"] = ompl::toString(r.simplified.min_clearance);
   run["simplified path smoothness REAL"] = ompl::toString(r.simplified.smoothness);
   run["simplified length ratio REAL"] = ompl::toString(ratio(r.simplified.length, r.shortest));
+  run["simplified cost REAL"] = ompl::toString(r.simplified.cost);
   run["time with simplification REAL"] = ompl::toString(r.time + r.simplify_time);
 }
 
