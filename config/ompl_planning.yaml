@@ -46,6 +46,17 @@ planner_configs:
     diffusion_spread: 0.01              # metres of jitter around them
     range: 0.0                          # RRT*'s own parameters work as usual (0 = automatic)
     goal_bias: 0.05
+  InformedRRTstarSeededClearance:
+    type: ompl_ddp::planner::SeededRRTstar     # with Informed RRT*'s settings below
+    optimization_objective: ClearanceLengthObjective   # length + clearance (docs/PLANNER.md); not a planner parameter:
+    clearance_weight: 1.0                # readPlannerConfig returns it for the problem (planner::makeObjective)
+    clearance_reference: 0.1             # metres of clearance beyond which a state costs nothing extra
+    informed_sampling: 1
+    tree_pruning: 1
+    pruned_measure: 1
+    use_admissible_heuristic: 1
+    sample_rejection: 0
+    new_state_rejection: 0
   PRMSeeded:
     type: ompl_ddp::planner::SeededPRM
     diffusion_ratio: 0.5

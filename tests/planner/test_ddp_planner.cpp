@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <type_traits>
 #include <variant>
@@ -471,6 +472,19 @@ TEST(DdpPlanner, TheExampleParameterFileConfiguresEveryPlannerItNames) {
   EXPECT_TRUE(prm.params().setParams(planner::readPlannerConfig(file, "PRMSeeded").parameters));
   og::RRTConnect connect(si);
   EXPECT_TRUE(connect.params().setParams(planner::readPlannerConfig(file, "RRTConnect").parameters));
+  // The objective is the problem's: read beside the parameters, not passed to setParams.
+  EXPECT_FALSE(planner::readPlannerConfig(file, "RRTstarSeeded").objective.has_value());
+  EXPECT_EQ(planner::makeObjective(si, planner::readPlannerConfig(file, "RRTstarSeeded")), nullptr);
+  const planner::PlannerConfig informed = planner::readPlannerConfig(file, "InformedRRTstarSeededClearance");
+  ASSERT_TRUE(informed.objective.has_value());
+  EXPECT_EQ(*informed.objective, planner::Objective::Clearance);
+  EXPECT_EQ(informed.clearance.weight, 1.0);
+  EXPECT_EQ(informed.clearance.reference, 0.1);
+  EXPECT_NE(std::dynamic_pointer_cast<planner::ClearanceLengthObjective>(planner::makeObjective(si, informed)), nullptr);
+  planner::SeededRRTstar informed_rrt(si, nullptr);
+  EXPECT_TRUE(informed_rrt.params().setParams(informed.parameters));
+  EXPECT_TRUE(informed_rrt.getInformedSampling());
+  EXPECT_TRUE(informed_rrt.getTreePruning());
   auto sparse = planner::readPlannerConfig(file, "DDPSparse").parameters;
   sparse["model_dir"] = ompl_ddp::testing::tinyModels().dir;
   EXPECT_TRUE(ddp.params().setParams(sparse));
@@ -481,4 +495,26 @@ TEST(DdpPlanner, TheExampleParameterFileConfiguresEveryPlannerItNames) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("DDPSparse"), std::string::npos) << e.what();
   }
+}
+
+TEST(PlannerConfig, AnUnknownObjectiveOrAClearanceTermOutOfRangeIsRefusedByFileEntryAndKey) {
+  ompl_ddp::testing::TempDir dir("planner_config_objective");
+  const auto write = [&](const std::string& body) {
+    std::ofstream(dir.file("p.yaml")) << "planner_configs:\n  Mine:\n    type: ompl_ddp::planner::SeededRRTstar\n" << body;
+    return dir.file("p.yaml");
+  };
+  const auto refused = [&](const std::string& body, const std::string& message) {
+    try {
+      planner::readPlannerConfig(write(body), "Mine");
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("planner_configs/Mine"), std::string::npos) << e.what();
+    }
+  };
+  refused("    optimization_objective: Shortest\n", "optimization_objective: unknown objective \"Shortest\"");
+  refused("    optimization_objective: clearance\n    clearance_weight: -2\n", "clearance weight must be in [0, 100], got -2");
+  refused("    clearance_reference: far\n", "clearance_reference: expected a number, got \"far\"");
+  const planner::PlannerConfig ok = planner::readPlannerConfig(write("    optimization_objective: PathLengthOptimizationObjective\n"), "Mine");
+  EXPECT_EQ(ok.objective.value_or(planner::Objective::Clearance), planner::Objective::Length);
 }
