@@ -2,12 +2,15 @@
 // and as PRM milestones.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <mutex>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
 
 #include "ompl_ddp/planner/seeded_prm.h"
+#include "ompl_ddp/planner/objectives.h"
 #include "ompl_ddp/planner/seeded_rrtstar.h"
 #include "ompl_ddp/planner/state_space.h"
 #include "planner_fixture.h"
@@ -126,4 +129,29 @@ TEST(SeededPRM, PutsTheDiffusionPathIntoItsRoadmap) {
     EXPECT_TRUE(found) << "state " << i;
   }
   EXPECT_EQ(planner::validPrefixLength(*si, ss->getSolutionPath()), ss->getSolutionPath().getStateCount());
+}
+
+// A seed that does not reach the goal (a path straight through the box: only its prefix up to
+// the box is valid) leaves the seeded RRT* and Informed RRT* to solve the query as their
+// unseeded selves do, on the clearance-aware objective too.
+TEST(SeededRRTstar, WithoutAValidSeedSolvesLikeItsUnseededSelf) {
+  for (bool informed : {false, true}) {
+    auto ss = makeSetup();
+    tp::setAcross(*ss);
+    const auto& si = ss->getSpaceInformation();
+    ss->setOptimizationObjective(planner::makeObjective(si, planner::Objective::Clearance));
+    auto rrt = std::make_shared<planner::SeededRRTstar>(si, nullptr);
+    if (informed) {
+      rrt->setInformedSampling(true);
+      rrt->setTreePruning(true);
+      rrt->setAdmissibleCostToCome(true);
+      rrt->setSampleRejection(false);
+      rrt->setNewStateRejection(false);
+    }
+    rrt->setSeedPath(pathThrough(si, {{0.4, -0.2, 0.35}, {0.4, 0.0, 0.35}, {0.4, 0.2, 0.35}}));  // through the box
+    ss->setPlanner(rrt);
+    ASSERT_EQ(ss->solve(1.0), ob::PlannerStatus::EXACT_SOLUTION) << (informed ? "informed" : "plain");
+    EXPECT_TRUE(std::isnan(rrt->getSeedCost())) << "the seed did not reach the goal";
+    EXPECT_EQ(planner::validPrefixLength(*si, ss->getSolutionPath()), ss->getSolutionPath().getStateCount());
+  }
 }
