@@ -1,14 +1,15 @@
 #!/usr/bin/python3
 """Median best cost against time, per planner, from ddp bench logs (ompl::tools::Benchmark format).
 
-usage: plot_cost_traces.py OUT.png LOG [LOG ...]
+usage: plot_cost_traces.py OUT.png LOG[,LOG...] [LOG[,LOG...] ...]
 
 Each run's "best cost" progress trace (sampled every 0.05 s by OMPL's Benchmark) is divided by
 the best cost any run of any planner reached on the same query (run property "query"), and the
 median over every run of every log is drawn against time; a run without a solution yet counts as
 infinite. Planners without a progress trace (RRTConnect) appear as a marker: the median time and
 cost of their simplified path ("time with simplification", "simplified cost") where the log has
-them. One panel per log. Needs matplotlib (Debian's python3-matplotlib lives in /usr/bin/python3).
+them. One panel per argument; logs joined by commas (the same scene and queries, other planners)
+share a panel. Needs matplotlib (Debian's python3-matplotlib lives in /usr/bin/python3).
 """
 import math
 import statistics
@@ -115,7 +116,7 @@ def panel(ax, name, planners):
                         label=planner + " + simplify (median)")
     ax.axhline(1.05, color="grey", linewidth=0.8, linestyle=":")
     ax.set_xscale("log")
-    ax.set_ylim(0.95, 1.6)
+    ax.set_ylim(0.95, 3.0)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("median best cost / best of the query")
     ax.set_title(name)
@@ -128,8 +129,11 @@ def main():
         sys.exit(__doc__)
     logs = sys.argv[2:]
     fig, axes = plt.subplots(1, len(logs), figsize=(5.5 * len(logs), 4.5), squeeze=False)
-    for ax, log in zip(axes[0], logs):
-        name, planners = read_log(log)
+    for ax, arg in zip(axes[0], logs):
+        planners, name = {}, ""
+        for log in arg.split(","):
+            name, more = read_log(log)
+            planners.update(more)
         panel(ax, name, planners)
     fig.tight_layout()
     fig.savefig(sys.argv[1], dpi=110)

@@ -332,6 +332,7 @@ OmplBenchResult runOmplBenchmark(const OmplBenchOptions& o) {
 
   OmplBenchResult result;
   result.scene = scene.name;
+  result.objective = objective->getDescription();
   result.planners = o.planners;
   result.time = o.time;
   result.runs_per_planner = o.runs;
@@ -514,7 +515,8 @@ std::string formatBenchTable(const OmplBenchResult& r) {
          "(grid search, the scene's own end effector, no margin). *Min clearance*: the validity checker's signed "
          "distance along the path (every 5 mm). *Smoothness*: geometry::smoothness (sum of squared second differences "
          "of the path resampled every 1 cm, over the squared step; about the sum of the squared turning angles, 0 for "
-         "a straight line). *Cost*: the path length RRT* optimises ("
+         "a straight line). *Cost*: of the problem's objective, which the anytime planners optimise ("
+      << r.objective << "; distance "
       << (r.position_only ? "translation" : "SE(3): translation + rotation angle")
       << "). *Reached 5 %*: runs whose cost came within 5 % of the best cost any anytime planner (RRT*, Informed RRT*, BIT*, seeded or not) reached on that query, and "
          "the median time at which they first did. *Valid diffusion paths*: sampled diffusion paths that the validity "

@@ -107,6 +107,7 @@ struct OmplBenchResult {
   int crossing_queries{0};       ///< > 0: the queries were drawn (query_seed, vary_orientation)
   std::uint64_t query_seed{0};
   bool vary_orientation{false};
+  std::string objective{"path length"};  ///< the objective's description (OptimizationObjective::getDescription)
 };
 
 /// Runs the benchmark and writes the log. Each solved run also records in the log: "query
