@@ -116,7 +116,7 @@ def panel(ax, name, planners):
                         label=planner + " + simplify (median)")
     ax.axhline(1.05, color="grey", linewidth=0.8, linestyle=":")
     ax.set_xscale("log")
-    ax.set_ylim(0.95, 3.0)
+    ax.set_ylim(0.95, 3.5)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("median best cost / best of the query")
     ax.set_title(name)
