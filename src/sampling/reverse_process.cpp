@@ -33,22 +33,23 @@ torch::Tensor straightSegment(const Conditioning& c, int start_repeats, int goal
 
 torch::Tensor applyConditioning(const torch::Tensor& x, const Conditioning& c) { return torch::where(c.known, c.values, x); }
 
+std::int64_t guidedBatch(std::int64_t n, double w, bool cfg) { return cfg && w != 1.0 ? 2 * n : n; }
+
 torch::Tensor guidedPrediction(model::DenoiserImpl& net, const torch::Device& device, const torch::Tensor& x,
                                const torch::Tensor& mask, int k, double condition, double w, bool cfg, const torch::Tensor& scene) {
   const std::int64_t n = x.size(0);
   const std::int64_t L = x.size(2);
-  // At w = 1 the combination is the conditioned prediction itself: one pass of n.
-  const bool conditioned_only = cfg && w == 1.0;
-  if (conditioned_only) cfg = false;
-  const std::int64_t batch = cfg ? 2 * n : n;
+  const std::int64_t batch = guidedBatch(n, w, cfg);
+  const bool both = batch == 2 * n;  // else one pass: conditioned (w = 1) or not (no guidance)
+  // The first n conditioned, the second n (with both passes) not.
   torch::Tensor keep = torch::zeros({batch, 1});
-  if (cfg || conditioned_only) keep.narrow(0, 0, n).fill_(1.0f);  // first half conditioned, second half not
+  if (cfg) keep.narrow(0, 0, n).fill_(1.0f);
   const torch::Tensor eps =
-      net.forward((cfg ? torch::cat({x, x}, 0) : x).to(device), mask.expand({batch, 1, L}).contiguous().to(device),
+      net.forward((both ? torch::cat({x, x}, 0) : x).to(device), mask.expand({batch, 1, L}).contiguous().to(device),
                    torch::full({batch}, k, torch::kLong).to(device), torch::full({batch, 1}, condition).to(device),
-                   keep.to(device), scene.defined() ? (cfg ? torch::cat({scene, scene}, 0) : scene).to(device) : scene)
+                   keep.to(device), scene.defined() ? (both ? torch::cat({scene, scene}, 0) : scene).to(device) : scene)
           .to(torch::kCPU);
-  if (!cfg) return eps;
+  if (!both) return eps;
   const torch::Tensor eps_c = eps.narrow(0, 0, n);
   const torch::Tensor eps_u = eps.narrow(0, n, n);
   return eps_u + w * (eps_c - eps_u);

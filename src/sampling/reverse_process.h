@@ -37,11 +37,13 @@ torch::Tensor applyConditioning(const torch::Tensor& x, const Conditioning& c);
 /// out = out(0) + w (out(c) - out(0)) of the network's prediction (noise, clean path or v: the
 /// combination is the same for all three, as each is affine in the others at fixed x) for the
 /// n paths in x (n, D, L), both passes in one batched forward of 2n. Without guidance (`cfg`
-/// false) a single unconditional pass. mask: (1, 1, L) known-state mask; scene: (n, C, L) the
+/// false) a single unconditional pass; at w = 1 the conditioned pass alone. mask: (1, 1, L) known-state mask; scene: (n, C, L) the
 /// scene features of a network with scene input (undefined without); returns (n, D, L) on the CPU.
 torch::Tensor guidedPrediction(model::DenoiserImpl& net, const torch::Device& device, const torch::Tensor& x,
                                const torch::Tensor& mask, int k, double condition, double w, bool cfg,
                                const torch::Tensor& scene = {});
+/// The paths guidedPrediction sends through the network for n paths: 2n with both passes, else n.
+std::int64_t guidedBatch(std::int64_t n, double w, bool cfg);
 
 /// x̂_0 from the network's prediction at step k: from eps, (x - sqrt(1 - ab) eps) / sqrt(ab);
 /// from v, sqrt(ab) x - sqrt(1 - ab) v; x0 as it is.

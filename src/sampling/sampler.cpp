@@ -404,7 +404,7 @@ struct ReverseRun {
       Timed t(profile.network_ms);
       prediction = guidedPrediction(*m.impl().net, device, x, cond.mask, k, condition, w, cfg, scene_features);
       ++profile.network_passes;
-      profile.network_paths += cfg && w != 1.0 ? 2 * n : n;
+      profile.network_paths += guidedBatch(n, w, cfg);
     }
     if (want_clean || grid) {
       Timed t(profile.update_ms);
