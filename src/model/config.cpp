@@ -19,7 +19,8 @@ constexpr Named<Architecture> kArchitectures[] = {{Architecture::TemporalUnet, "
 constexpr Named<Prediction> kPredictions[] = {{Prediction::Noise, "eps"}, {Prediction::Data, "x0"}, {Prediction::Velocity, "v"}};
 constexpr Named<LossWeighting> kWeightings[] = {{LossWeighting::Uniform, "uniform"}, {LossWeighting::MinSnr, "min-snr"}};
 constexpr Named<OrientationMode> kOrientations[] = {{OrientationMode::Model, "model"}, {OrientationMode::Progress, "progress"}};
-constexpr Named<SceneInput> kSceneInputs[] = {{SceneInput::None, "none"}, {SceneInput::Distance, "distance"}};
+constexpr Named<SceneInput> kSceneInputs[] = {{SceneInput::None, "none"}, {SceneInput::Distance, "distance"},
+                                               {SceneInput::DistanceGlobal, "distance-global"}};
 constexpr Named<ModelScope> kScopes[] = {{ModelScope::Scene, "scene"}, {ModelScope::Workspace, "workspace"}};
 
 template <typename E, std::size_t N>
@@ -69,6 +70,9 @@ void NetworkConfig::validate() const {
   if (kernel < 1 || kernel > 31 || kernel % 2 == 0) bad("kernel must be odd, in [1, 31], got " + std::to_string(kernel));
   if (dim_mults.empty() || dim_mults.size() > 6) bad("dim_mults must have 1 to 6 levels, got " + std::to_string(dim_mults.size()));
   for (int m : dim_mults) in("dim_mults entry", m, 1, 64);
+  if (scene_input == SceneInput::DistanceGlobal && architecture != Architecture::EqNet) {
+    bad(std::string("scene_input distance-global needs architecture eqnet, got ") + toString(architecture));
+  }
   if (scene_input != SceneInput::None) {
     if (!(scene_resolution >= 0.002 && scene_resolution <= 0.1)) {
       bad("scene_resolution must be in [0.002, 0.1] m, got " + std::to_string(scene_resolution));

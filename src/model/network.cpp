@@ -110,7 +110,8 @@ torch::Tensor networkInput(const NetworkConfig& config, const torch::Tensor& x, 
 }
 
 torch::Tensor TemporalUnetImpl::forward(const torch::Tensor& x_in, const torch::Tensor& mask, const torch::Tensor& k,
-                                        const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene) {
+                                        const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene,
+                                        const torch::Tensor& /*scene_code: none, NetworkConfig::validate*/) {
   const int64_t length = x_in.size(2);
   const int64_t multiple = config.lengthMultiple();
   const int64_t padded = (length + multiple - 1) / multiple * multiple;
@@ -176,17 +177,31 @@ EqNetImpl::EqNetImpl(const NetworkConfig& cfg) : config(cfg) {
   cond_mlp = register_module("cond_mlp", torch::nn::Sequential(torch::nn::Linear(1, dim), Mish(),
                                                                  torch::nn::Linear(dim, 4 * dim), Mish(),
                                                                  torch::nn::Linear(4 * dim, dim)));
+  int embed_dim = 2 * dim;
+  if (cfg.sceneCodeSize() > 0) {
+    code_mlp = register_module("code_mlp", torch::nn::Sequential(torch::nn::Linear(cfg.sceneCodeSize(), 2 * dim), Mish(),
+                                                                   torch::nn::Linear(2 * dim, dim)));
+    embed_dim += dim;
+  }
   const int in = cfg.state_dim + (cfg.mask_channel ? 1 : 0) + cfg.sceneChannels();
   for (int i = 0; i <= cfg.blocks; ++i) {
-    blocks.push_back(register_module("block" + std::to_string(i), LocalBlock(i == 0 ? in : dim, dim, 2 * dim, cfg.kernel)));
+    blocks.push_back(register_module("block" + std::to_string(i), LocalBlock(i == 0 ? in : dim, dim, embed_dim, cfg.kernel)));
   }
   final_conv = register_module("final_conv", torch::nn::Conv1d(torch::nn::Conv1dOptions(dim, cfg.state_dim, 1)));
 }
 
 torch::Tensor EqNetImpl::forward(const torch::Tensor& x_in, const torch::Tensor& mask, const torch::Tensor& k,
-                                 const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene) {
+                                 const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene,
+                                 const torch::Tensor& scene_code) {
   torch::Tensor x = networkInput(config, x_in, mask, scene);
-  const torch::Tensor embedding = torch::cat({time_mlp->forward(k), cond_mlp->forward(cond) * keep}, 1);
+  std::vector<torch::Tensor> embeddings{time_mlp->forward(k), cond_mlp->forward(cond) * keep};
+  if (code_mlp) {
+    if (!scene_code.defined() || scene_code.dim() != 2 || scene_code.size(1) != config.sceneCodeSize()) {
+      throw std::invalid_argument("the network needs a scene code of " + std::to_string(config.sceneCodeSize()) + " values a path");
+    }
+    embeddings.push_back(code_mlp->forward(scene_code.size(0) == x_in.size(0) ? scene_code : scene_code.expand({x_in.size(0), -1})));
+  }
+  const torch::Tensor embedding = torch::cat(embeddings, 1);
   for (auto& block : blocks) x = block->forward(x, embedding);
   return final_conv(x);
 }

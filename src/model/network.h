@@ -26,11 +26,14 @@ TORCH_MODULE(Conv1dBlock);
 /// known-state mask (ignored without a mask channel); k: (B) int64 diffusion steps; cond: (B, 1)
 /// scaled returns; keep: (B, 1) 1 to use the condition, 0 to drop it (its embedding is zeroed);
 /// scene: (B, sceneChannels(), L) the scene features (model/scene_features.h), undefined for a
-/// network without scene input. Returns the prediction (B, state_dim, L) of TrainConfig::prediction.
+/// network without scene input; scene_code: (B, sceneCodeSize()) the scene's code
+/// (SceneInput::DistanceGlobal), undefined otherwise. Returns the prediction (B, state_dim, L) of
+/// TrainConfig::prediction.
 struct DenoiserImpl : torch::nn::Module {
   ~DenoiserImpl() override = default;
   virtual torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& mask, const torch::Tensor& k,
-                                const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene) = 0;
+                                const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene,
+                                const torch::Tensor& scene_code = {}) = 0;
 };
 
 /// The network's input channels: the states, the mask channel and the scene's.
@@ -58,7 +61,8 @@ TORCH_MODULE(ResidualBlock);
 struct TemporalUnetImpl : DenoiserImpl {
   explicit TemporalUnetImpl(const NetworkConfig& config);
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& mask, const torch::Tensor& k,
-                        const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene) override;
+                        const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene,
+                        const torch::Tensor& scene_code = {}) override;
 
   NetworkConfig config;
   int dim;
@@ -96,11 +100,13 @@ TORCH_MODULE(LocalBlock);
 struct EqNetImpl : DenoiserImpl {
   explicit EqNetImpl(const NetworkConfig& config);
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& mask, const torch::Tensor& k,
-                        const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene) override;
+                        const torch::Tensor& cond, const torch::Tensor& keep, const torch::Tensor& scene,
+                        const torch::Tensor& scene_code = {}) override;
 
   NetworkConfig config;
   torch::nn::Sequential time_mlp{nullptr};
   torch::nn::Sequential cond_mlp{nullptr};
+  torch::nn::Sequential code_mlp{nullptr};  // SceneInput::DistanceGlobal only
   std::vector<LocalBlock> blocks;
   torch::nn::Conv1d final_conv{nullptr};
 };

@@ -31,4 +31,11 @@ torch::Tensor sceneFeatures(const torch::Tensor& grids, const torch::Tensor& x0,
   return torch::cat({p, torch::tanh(read.narrow(1, 0, 1) / distance_scale) * p, read.narrow(1, 1, 3) * p}, 1);
 }
 
+torch::Tensor sceneCode(const torch::Tensor& grids, double distance_scale) {
+  const torch::Tensor near = torch::tanh(grids.narrow(1, 0, 1) / distance_scale);
+  const torch::Tensor pooled =
+      -F::adaptive_max_pool3d(-near, F::AdaptiveMaxPool3dFuncOptions({kSceneCodeCells[0], kSceneCodeCells[1], kSceneCodeCells[2]}));
+  return pooled.reshape({grids.size(0), -1}).contiguous();
+}
+
 }  // namespace ompl_ddp::model

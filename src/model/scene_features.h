@@ -24,4 +24,9 @@ torch::Tensor sceneGridTensor(const scene::DistanceGrid& grid);
 /// estimate to read and 0 where there is none (then every channel is 0).
 torch::Tensor sceneFeatures(const torch::Tensor& grids, const torch::Tensor& x0, const torch::Tensor& present, double distance_scale);
 
+/// The scene codes (S, sceneCodeSize()) of `grids` (S, 4, Z, Y, X) (SceneInput::DistanceGlobal):
+/// tanh(d / distance_scale) min-pooled over the cells of kSceneCodeCells, z-major: a cell is as
+/// near an obstacle as its nearest point, so a thin wall stays in the code.
+torch::Tensor sceneCode(const torch::Tensor& grids, double distance_scale);
+
 }  // namespace ompl_ddp::model

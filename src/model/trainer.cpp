@@ -287,6 +287,11 @@ NoiseLevels noiseLevels(const TrainConfig& c) {
   return l;
 }
 
+// The scene codes of a batch's paths (SceneInput::DistanceGlobal), undefined without.
+torch::Tensor batchSceneCode(const TrainingData& td, const TrainingBatch& b, const torch::Device& device) {
+  return td.codes.defined() ? td.codes.index_select(0, b.scene).to(device) : torch::Tensor();
+}
+
 // The scene features of a batch (self-conditioning, Chen et al. 2022): a first pass without
 // features, whose estimate of the clean paths the features are then read at, for the paths
 // drawn to use one; zeros for the others, as the sampler's first step has no estimate.
@@ -298,7 +303,7 @@ torch::Tensor batchSceneFeatures(Run& run, const TrainingData& td, const Trainin
   {
     torch::NoGradGuard no_grad;
     const torch::Tensor out = run.net->forward(xk.to(device), mask.to(device), b.level.to(device), b.condition.to(device),
-                                               b.keep_condition.to(device), none.to(device));
+                                               b.keep_condition.to(device), none.to(device), batchSceneCode(td, b, device));
     estimate = predictedClean(run.info.train.prediction, xk, out.to(torch::kCPU), a, s).clamp(-1.0, 1.0);
     estimate = torch::where(b.known, b.x0, estimate);
   }
@@ -318,7 +323,7 @@ torch::Tensor diffusionLoss(Run& run, const TrainingData& td, const TrainingBatc
   const torch::Tensor target = prediction == Prediction::Noise ? b.noise : prediction == Prediction::Data ? b.x0 : a * b.noise - s * b.x0;
   const torch::Tensor scene = td.grids.defined() ? batchSceneFeatures(run, td, b, xk, mask, a, s, device).to(device) : torch::Tensor();
   const torch::Tensor out = run.net->forward(xk.to(device), mask.to(device), b.level.to(device), b.condition.to(device),
-                                             b.keep_condition.to(device), scene);
+                                             b.keep_condition.to(device), scene, batchSceneCode(td, b, device));
   const torch::Tensor free = 1.0 - mask;
   const torch::Tensor w = levels.weight.index_select(0, b.level).view({B, 1, 1}).to(device);
   const torch::Tensor err = (out - target.to(device)).square() * free.to(device) * w;

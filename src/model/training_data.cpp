@@ -30,7 +30,7 @@ TrainingData prepareTrainingData(const data::Dataset& ds, const Normalizer& norm
     rewards = torch::where(dense < threshold, torch::full_like(rewards, -1.0), torch::zeros_like(rewards));
   }
   torch::Tensor discounts = torch::pow(torch::full({1, L}, ds.meta.gamma, torch::kFloat64), torch::arange(L).view({1, L})).to(torch::kFloat32);
-  return {x, rewards, discounts, scale, reward == scene::RewardType::Dense, {}, {}};
+  return {x, rewards, discounts, scale, reward == scene::RewardType::Dense, {}, {}, {}};
 }
 
 // Paths of the batch, some with a pause at one end or both. The line runs from state a (the
@@ -155,6 +155,7 @@ void attachSceneGrids(TrainingData& td, const data::Dataset& ds, const NetworkCo
     grids.push_back(sceneGridTensor(sceneGrid(world, network, norm)));
   }
   td.grids = torch::stack(grids);
+  if (network.sceneCodeSize() > 0) td.codes = sceneCode(td.grids, network.scene_distance_scale);
   td.scene_of = torch::from_blob(const_cast<float*>(ds.scene_index.data()), {ds.paths}, torch::kFloat32).to(torch::kLong);
 }
 

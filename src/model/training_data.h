@@ -22,6 +22,8 @@ struct TrainingData {
   // path's scene (N) int64. Undefined otherwise.
   torch::Tensor grids;
   torch::Tensor scene_of;
+  // SceneInput::DistanceGlobal: every scene's code (S, sceneCodeSize()). Undefined otherwise.
+  torch::Tensor codes;
 };
 
 /// Normalised paths (their first `state_dim` channels) and per-state rewards of the chosen reward

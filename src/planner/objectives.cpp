@@ -1,5 +1,6 @@
 #include "ompl_ddp/planner/objectives.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -31,8 +32,14 @@ void ClearanceTerm::validate() const {
   }
 }
 
+PathLengthObjective::PathLengthObjective(const ob::SpaceInformationPtr& si) : ob::PathLengthOptimizationObjective(si) {}
+
+ob::InformedSamplerPtr PathLengthObjective::allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls) const {
+  return ob::PathLengthOptimizationObjective::allocInformedStateSampler(pdef, std::min(max_calls, kMaxSampleAttempts));
+}
+
 ClearanceLengthObjective::ClearanceLengthObjective(const ob::SpaceInformationPtr& si, const ClearanceTerm& term)
-    : ob::PathLengthOptimizationObjective(si), term_(term) {
+    : PathLengthObjective(si), term_(term) {
   term_.validate();
   description_ = "Path length with clearance (weight " + util::format("%g", term_.weight) + ", reference " +
                  util::format("%g", term_.reference) + " m)";
@@ -54,7 +61,7 @@ ob::OptimizationObjectivePtr makeObjective(const ob::SpaceInformationPtr& si, Ob
   if (objective == Objective::Clearance) {
     o = std::make_shared<ClearanceLengthObjective>(si, term);
   } else {
-    o = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    o = std::make_shared<PathLengthObjective>(si);
   }
   o->setCostThreshold(o->infiniteCost());
   return o;

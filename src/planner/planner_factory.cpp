@@ -14,6 +14,7 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 
 #include "ompl_ddp/planner/ddp_planner.h"
+#include "ompl_ddp/planner/objectives.h"
 #include "ompl_ddp/planner/seeded_prm.h"
 #include "ompl_ddp/planner/seeded_rrtstar.h"
 
@@ -33,7 +34,9 @@ bool contains(const std::vector<std::string>& names, const std::string& name) {
 // BIT* whose only progress property is its best cost. OMPL's Benchmark reads the progress
 // properties from another thread while the planner runs; BIT*'s vertex and sample counts walk
 // its nearest-neighbour structure, which the planner changes meanwhile (a crash in SE(3) here),
-// whereas the best cost is one number.
+// whereas the best cost is one number. Outside a space of positions alone it needs an
+// objective whose informed sampler gives up (PathLengthObjective): OMPL 1.5's BIT* asks the
+// sampler for UINT_MAX attempts, and in SE(3) OMPL's own path-length sampler then hangs.
 class ProgressSafeBITstar : public og::BITstar {
 public:
   explicit ProgressSafeBITstar(const ob::SpaceInformationPtr& si) : og::BITstar(si) {
@@ -41,6 +44,17 @@ public:
     for (auto it = plannerProgressProperties_.begin(); it != plannerProgressProperties_.end();) {
       it = it->first == "best cost DOUBLE" ? std::next(it) : plannerProgressProperties_.erase(it);
     }
+  }
+
+  ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
+    const bool positions = si_->getStateSpace()->getType() == ob::STATE_SPACE_REAL_VECTOR;
+    if (!positions && pdef_ && !std::dynamic_pointer_cast<const PathLengthObjective>(pdef_->getOptimizationObjective())) {
+      OMPL_ERROR("%s: outside a space of positions BIT* needs planner::PathLengthObjective or ClearanceLengthObjective (an "
+                 "informed sampler that gives up); with OMPL's own path length objective its sampler does not return in SE(3)",
+                 getName().c_str());
+      return ob::PlannerStatus::ABORT;
+    }
+    return og::BITstar::solve(ptc);
   }
 };
 
@@ -201,12 +215,6 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
   } else if (name == "InformedRRTstar") {
     p = std::make_shared<og::InformedRRTstar>(si);
   } else if (name == "BITstar") {
-    if (si->getStateSpace()->getType() != ob::STATE_SPACE_REAL_VECTOR) {
-      // Measured with OMPL 1.5: in SE(3) BIT* found no path in 1 s and then did not return from
-      // its second query of a benchmark.
-      throw std::invalid_argument("planner BITstar plans positions only here (ddp bench --position-only): in SE(3) OMPL's BIT* "
-                                  "did not return from its second query");
-    }
     p = std::make_shared<ProgressSafeBITstar>(si);
   } else {
     sampling::SamplerOptions options = models.options;

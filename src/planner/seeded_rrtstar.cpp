@@ -17,7 +17,11 @@ namespace og = ompl::geometric;
 SeededRRTstar::SeededRRTstar(const ob::SpaceInformationPtr& si, std::shared_ptr<DiffusionBatchCache> cache,
                              const DiffusionSamplingMix& mix)
     : og::RRTstar(si),
-      seed_(si, std::move(cache), mix, "SeededRRTstar", params_, [this] { sampler_.reset(); }),
+      seed_(si, std::move(cache), mix, "SeededRRTstar", params_,
+            [this] {
+              sampler_.reset();
+              infSampler_.reset();
+            }),
       seed_cost_(std::numeric_limits<double>::quiet_NaN()) {
   setName("SeededRRTstar");
 }
@@ -53,6 +57,13 @@ ob::PlannerStatus SeededRRTstar::solve(const ob::PlannerTerminationCondition& pt
   }
   if (!sampler_ && seed_.paths() && !getInformedSampling() && !getSampleRejection()) {
     sampler_ = std::make_shared<DiffusionStateSampler>(si_->getStateSpace().get(), seed_.paths(), seed_.mix());
+  }
+  if (!infSampler_ && seed_.paths() && getInformedSampling()) {
+    // Informed RRT*: diffusion states inside the informed set mixed with the objective's own
+    // informed samples (RRTstar::solve() allocates a sampler only when it has none).
+    infSampler_ = std::make_shared<DiffusionInformedSampler>(pdef_, numSampleAttempts_,
+                                                             opt_->allocInformedStateSampler(pdef_, numSampleAttempts_), seed_.paths(),
+                                                             seed_.mix());
   }
   return RRTstar::solve(ptc);
 }
@@ -100,8 +111,10 @@ void SeededRRTstar::insertSeed(const og::PathGeometric& path, std::size_t valid_
 
 void SeededRRTstar::getPlannerData(ob::PlannerData& data) const {
   RRTstar::getPlannerData(data);
-  const auto* diffusion = dynamic_cast<const DiffusionStateSampler*>(sampler_.get());
-  seed_.addProperties(data, seed_states_, diffusion != nullptr ? diffusion->diffusionSamples() : 0);
+  unsigned long drawn = 0;
+  if (const auto* diffusion = dynamic_cast<const DiffusionStateSampler*>(sampler_.get())) drawn = diffusion->diffusionSamples();
+  if (const auto* informed = dynamic_cast<const DiffusionInformedSampler*>(infSampler_.get())) drawn = informed->diffusionSamples();
+  seed_.addProperties(data, seed_states_, drawn);
 }
 
 }  // namespace ompl_ddp::planner

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/samplers/UniformValidStateSampler.h>
 
 namespace ompl_ddp::planner {
@@ -66,6 +67,36 @@ bool DiffusionValidStateSampler::sample(ob::State* state) {
 
 bool DiffusionValidStateSampler::sampleNear(ob::State* state, const ob::State* near, double distance) {
   return uniform_->sampleNear(state, near, distance);
+}
+
+DiffusionInformedSampler::DiffusionInformedSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls,
+                                                   ob::InformedSamplerPtr informed, std::shared_ptr<DiffusionBatchCache> paths,
+                                                   const DiffusionSamplingMix& mix)
+    : ob::InformedSampler(pdef, max_calls), informed_(std::move(informed)), draws_(std::move(paths), mix) {
+  if (!informed_) throw std::invalid_argument("DiffusionInformedSampler needs the objective's informed sampler");
+}
+
+bool DiffusionInformedSampler::drawInside(ob::State* state, const ob::Cost& min_cost, const ob::Cost& max_cost) {
+  constexpr int kDraws = 10;  // the drawn states lie near paths of about the best cost: most are inside
+  for (int attempt = 0; attempt < kDraws; ++attempt) {
+    if (!draws_.draw(state, rng_)) return false;
+    const ob::Cost c = heuristicSolnCost(state);
+    if (opt_->isCostBetterThan(c, max_cost) && !opt_->isCostBetterThan(c, min_cost)) {
+      draws_.handedOut();
+      return true;
+    }
+  }
+  return false;
+}
+
+bool DiffusionInformedSampler::sampleUniform(ob::State* state, const ob::Cost& max_cost) {
+  if (draws_.chosen(rng_) && drawInside(state, opt_->identityCost(), max_cost)) return true;
+  return informed_->sampleUniform(state, max_cost);
+}
+
+bool DiffusionInformedSampler::sampleUniform(ob::State* state, const ob::Cost& min_cost, const ob::Cost& max_cost) {
+  if (draws_.chosen(rng_) && drawInside(state, min_cost, max_cost)) return true;
+  return informed_->sampleUniform(state, min_cost, max_cost);
 }
 
 ob::StateSamplerAllocator diffusionStateSamplerAllocator(std::shared_ptr<DiffusionBatchCache> paths, const DiffusionSamplingMix& mix) {

@@ -36,7 +36,8 @@ torch::Tensor applyConditioning(const torch::Tensor& x, const Conditioning& c) {
 std::int64_t guidedBatch(std::int64_t n, double w, bool cfg) { return cfg && w != 1.0 ? 2 * n : n; }
 
 torch::Tensor guidedPrediction(model::DenoiserImpl& net, const torch::Device& device, const torch::Tensor& x,
-                               const torch::Tensor& mask, int k, double condition, double w, bool cfg, const torch::Tensor& scene) {
+                               const torch::Tensor& mask, int k, double condition, double w, bool cfg, const torch::Tensor& scene,
+                               const torch::Tensor& scene_code) {
   const std::int64_t n = x.size(0);
   const std::int64_t L = x.size(2);
   const std::int64_t batch = guidedBatch(n, w, cfg);
@@ -47,7 +48,8 @@ torch::Tensor guidedPrediction(model::DenoiserImpl& net, const torch::Device& de
   const torch::Tensor eps =
       net.forward((both ? torch::cat({x, x}, 0) : x).to(device), mask.expand({batch, 1, L}).contiguous().to(device),
                    torch::full({batch}, k, torch::kLong).to(device), torch::full({batch, 1}, condition).to(device),
-                   keep.to(device), scene.defined() ? (both ? torch::cat({scene, scene}, 0) : scene).to(device) : scene)
+                   keep.to(device), scene.defined() ? (both ? torch::cat({scene, scene}, 0) : scene).to(device) : scene,
+                   scene_code.defined() ? scene_code.to(device) : scene_code)
           .to(torch::kCPU);
   if (!both) return eps;
   const torch::Tensor eps_c = eps.narrow(0, 0, n);

@@ -38,10 +38,11 @@ torch::Tensor applyConditioning(const torch::Tensor& x, const Conditioning& c);
 /// combination is the same for all three, as each is affine in the others at fixed x) for the
 /// n paths in x (n, D, L), both passes in one batched forward of 2n. Without guidance (`cfg`
 /// false) a single unconditional pass; at w = 1 the conditioned pass alone. mask: (1, 1, L) known-state mask; scene: (n, C, L) the
-/// scene features of a network with scene input (undefined without); returns (n, D, L) on the CPU.
+/// scene features of a network with scene input (undefined without), scene_code: (1, G) the
+/// scene's code of a network that takes one (undefined without); returns (n, D, L) on the CPU.
 torch::Tensor guidedPrediction(model::DenoiserImpl& net, const torch::Device& device, const torch::Tensor& x,
                                const torch::Tensor& mask, int k, double condition, double w, bool cfg,
-                               const torch::Tensor& scene = {});
+                               const torch::Tensor& scene = {}, const torch::Tensor& scene_code = {});
 /// The paths guidedPrediction sends through the network for n paths: 2n with both passes, else n.
 std::int64_t guidedBatch(std::int64_t n, double w, bool cfg);
 

@@ -356,7 +356,7 @@ struct ReverseRun {
   at::Generator gen;
   Conditioning cond;
   std::vector<int> steps;
-  torch::Tensor x, grid_tensor, scene_features;
+  torch::Tensor x, grid_tensor, scene_features, scene_code;
   SampleProfile profile;
 
   ReverseRun(const SamplerOptions& options, const model::DiffusionModel& model, const scene::CollisionWorld& w,
@@ -394,6 +394,7 @@ struct ReverseRun {
     if (grid) {
       grid_tensor = model::sceneGridTensor(*grid).unsqueeze(0);
       scene_features = torch::zeros({n, info.network.sceneChannels(), L});
+      if (info.network.sceneCodeSize() > 0) scene_code = model::sceneCode(grid_tensor, info.network.scene_distance_scale);
     }
   }
 
@@ -402,7 +403,7 @@ struct ReverseRun {
     torch::Tensor prediction;
     {
       Timed t(profile.network_ms);
-      prediction = guidedPrediction(*m.impl().net, device, x, cond.mask, k, condition, w, cfg, scene_features);
+      prediction = guidedPrediction(*m.impl().net, device, x, cond.mask, k, condition, w, cfg, scene_features, scene_code);
       ++profile.network_passes;
       profile.network_paths += guidedBatch(n, w, cfg);
     }

@@ -65,14 +65,15 @@ void addNetworkFlags(CLI::App* cmd, TrainFlags& f) {
       ->check(CLI::IsMember({"model", "progress"}))
       ->capture_default_str();
   cmd->add_option("--scene-input", f.scene_input,
-                  "none, or distance: the scene's distance field read at the model's estimate of the path (needs a data set "
-                  "of many scenes; the general model)")
-      ->check(CLI::IsMember({"none", "distance"}))
+                  "none; distance: the scene's distance field read at the model's estimate of the path (needs a data set "
+                  "of many scenes; the general model); distance-global: the same and a coarse code of the whole scene "
+                  "(eqnet)")
+      ->check(CLI::IsMember({"none", "distance", "distance-global"}))
       ->capture_default_str();
-  cmd->add_option("--scene-resolution", f.t.network.scene_resolution, "With --scene-input distance: grid spacing (m)")
+  cmd->add_option("--scene-resolution", f.t.network.scene_resolution, "With --scene-input distance(-global): grid spacing (m)")
       ->capture_default_str();
   cmd->add_option("--scene-distance-scale", f.t.network.scene_distance_scale,
-                  "With --scene-input distance: the feature is tanh(distance / this) (m)")
+                  "With --scene-input distance(-global): the feature is tanh(distance / this) (m)")
       ->capture_default_str();
 }
 

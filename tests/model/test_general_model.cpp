@@ -3,9 +3,11 @@
 // sampled in a scene it never saw, and where each kind of model may plan (ModelScope).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "../support/tiny_model.h"
+#include "model/network.h"
 #include "model/scene_features.h"
 #include "ompl_ddp/data/dataset.h"
 #include "ompl_ddp/model/model.h"
@@ -56,6 +58,43 @@ TEST(SceneFeatures, AreTheGridsInterpolationAtTheEstimatesPositions) {
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(f[0][2 + a][i].item<double>(), g[a], 1e-4) << t << " axis " << a;
     for (int c = 0; c < 5; ++c) EXPECT_EQ(f[1][c][i].item<float>(), 0.0f);  // no estimate: nothing
   }
+}
+
+// The code of SceneInput::DistanceGlobal: each coarse cell holds the smallest tanh(d / scale) of
+// the grid points in it (adaptive pooling's cells: from floor(o n / m) to ceil((o + 1) n / m)).
+TEST(SceneCode, IsTheNearestObstaclesDistanceInEachCoarseCell) {
+  const scene::Scene scn2 = scene::loadScene(sourcePath("config/scenes/scn2.yaml"));
+  const scene::CollisionWorld world(scn2);
+  const model::Normalizer norm = model::Normalizer::fromWorkspace(scn2.workspace_min, scn2.workspace_max);
+  model::NetworkConfig network;
+  network.scene_input = model::SceneInput::DistanceGlobal;
+  network.scene_resolution = 0.02;
+  const scene::DistanceGrid grid = model::sceneGrid(world, network, norm);
+  const double scale = 0.03;
+  const torch::Tensor code = model::sceneCode(model::sceneGridTensor(grid).unsqueeze(0), scale);
+  ASSERT_EQ(code.sizes(), (std::vector<std::int64_t>{1, network.sceneCodeSize()}));
+  const auto& n = grid.size();  // x, y, z
+  const int cells[3] = {model::kSceneCodeCells[2], model::kSceneCodeCells[1], model::kSceneCodeCells[0]};  // x, y, z
+  const auto from = [&](int o, int axis) { return o * n[axis] / cells[axis]; };
+  const auto to = [&](int o, int axis) { return ((o + 1) * n[axis] + cells[axis] - 1) / cells[axis]; };
+  int index = 0, near_obstacle = 0;
+  for (int cz = 0; cz < cells[2]; ++cz) {
+    for (int cy = 0; cy < cells[1]; ++cy) {
+      for (int cx = 0; cx < cells[0]; ++cx, ++index) {
+        double nearest = 1.0;
+        for (int k = from(cz, 2); k < to(cz, 2); ++k) {
+          for (int j = from(cy, 1); j < to(cy, 1); ++j) {
+            for (int i = from(cx, 0); i < to(cx, 0); ++i) {
+              nearest = std::min(nearest, std::tanh(grid.values()[(k * n[1] + j) * n[0] + i] / scale));
+            }
+          }
+        }
+        EXPECT_NEAR(code[0][index].item<double>(), nearest, 1e-5) << cx << " " << cy << " " << cz;
+        near_obstacle += nearest < 0 ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(near_obstacle, 0);  // the cuboid is in the code
 }
 
 // Trained on a few random scenes, a model of scene input plans in one it never saw; a model
@@ -141,4 +180,69 @@ TEST(GeneralModel, AModelOfAnEmptySceneMayPlanAnywhereInItsWorkspace) {
   const auto per_scene = model::DiffusionModel::load(ompl_ddp::testing::tinyModels().dir + "/dense.ckpt");
   EXPECT_EQ(per_scene->info().scene.scope, model::ModelScope::Scene);
   EXPECT_THROW(per_scene->checkScene(scene::loadScene(sourcePath("config/scenes/wall.yaml"))), model::CheckpointError);
+}
+
+// A model with the scene's code (SceneInput::DistanceGlobal) trains and plans like one with the
+// features alone, its prediction depends on the code, and only the Eq-Net takes one.
+TEST(GeneralModel, TheSceneCodeReachesThePredictionOfEveryState) {
+  TempDir dir("global_model");
+  data::writeDataset(data::generateDataset(scene::randomScenes(6, 5), "random:6@5", fewPaths(300, 32)), dir.file("many.npz"));
+  model::TrainOptions t;
+  t.data = dir.file("many.npz");
+  t.out = dir.file("global.ckpt");
+  t.steps = 10;
+  t.network.base_dim = 16;
+  t.network.blocks = 1;
+  t.network.kernel = 3;
+  t.network.scene_input = model::SceneInput::DistanceGlobal;
+  t.network.scene_resolution = 0.02;
+  t.train.diffusion_steps = 20;
+  t.train.batch = 8;
+  t.train.max_inpaint = 4;
+  t.train.max_free_pause = 4;
+  t.train.max_free_pause_start = 2;
+  t.checkpoint_every = 1000;
+  t.progress = false;
+  model::train(t);
+  const auto global = model::DiffusionModel::load(dir.file("global.ckpt"));
+  EXPECT_EQ(global->info().network.scene_input, model::SceneInput::DistanceGlobal);
+
+  sampling::ModelSet set;
+  set.dense = global;
+  const scene::Scene unseen = scene::randomScene(98, 0);
+  const sampling::DiffusionSampler sampler(std::make_shared<const scene::CollisionWorld>(unseen), set);
+  sampling::SamplerOptions o;
+  o.horizon = 32;
+  o.samples = 2;
+  o.steps = 3;
+  o.harmonize = 0;
+  const geometry::Pose start(Eigen::Vector3d(0.35, -0.2, 0.35), Eigen::Quaterniond::Identity());
+  const geometry::Pose goal(Eigen::Vector3d(0.45, 0.2, 0.5), Eigen::Quaterniond::Identity());
+  const auto r = sampler.sample(start, goal, o);
+  ASSERT_EQ(r.paths.size(), 2u);
+  EXPECT_EQ(r.paths[0].back().position, goal.position);
+
+  // The same paths and step under two scenes' codes: every state's prediction changes.
+  model::Denoiser net = model::makeDenoiser(t.network);
+  torch::NoGradGuard no_grad;
+  const std::int64_t L = 9;
+  const torch::Tensor x = torch::randn({2, 3, L});
+  const torch::Tensor code_a = torch::ones({2, t.network.sceneCodeSize()});
+  const torch::Tensor code_b = code_a.clone().index_fill_(1, torch::arange(0, 40), -1.0);
+  const auto predict = [&](const torch::Tensor& code) {
+    return net->forward(x, torch::zeros({2, 1, L}), torch::full({2}, 5, torch::kLong), torch::full({2, 1}, -0.1), torch::ones({2, 1}),
+                        torch::zeros({2, 5, L}), code);
+  };
+  const torch::Tensor change = (predict(code_a) - predict(code_b)).abs().sum(1);
+  EXPECT_GT(change.min().item<double>(), 0.0);
+  EXPECT_THROW(net->forward(x, torch::zeros({2, 1, L}), torch::full({2}, 5, torch::kLong), torch::full({2, 1}, -0.1),
+                            torch::ones({2, 1}), torch::zeros({2, 5, L})),
+               std::invalid_argument);  // no code
+  t.network.architecture = model::Architecture::TemporalUnet;
+  try {
+    t.network.validate();
+    FAIL() << "a unet with the scene code was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("scene_input distance-global needs architecture eqnet, got unet"), std::string::npos) << e.what();
+  }
 }

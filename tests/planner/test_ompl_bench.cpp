@@ -75,14 +75,9 @@ TEST(PlannerFactory, MakesEveryPlannerByItsNameAndRefusesWhatItCannotMake) {
   EXPECT_TRUE(informed->getTreePruning());
   EXPECT_TRUE(informed->getAdmissibleCostToCome());
   EXPECT_FALSE(informed->getSampleRejection());
-  // BIT* plans positions only: in SE(3) it is refused with the reason.
+  // BIT* is made in SE(3) too (test BITstar.PlansInSE3WithAnObjectiveWhoseSamplerGivesUp).
   const auto se3 = std::make_shared<ompl::base::SpaceInformation>(planner::makeSE3Space(scene));
-  try {
-    planner::makePlanner("BITstar", se3);
-    FAIL() << "BITstar made in SE(3)";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("--position-only"), std::string::npos) << e.what();
-  }
+  EXPECT_NE(planner::makePlanner("BITstar", se3), nullptr);
   EXPECT_FALSE(planner::needsModels("RRTConnect"));
   EXPECT_EQ(planner::parsePlannerList("RRT*"), (std::vector<std::string>{"RRTstar"}));
   EXPECT_THROW(planner::makePlanner("BIT*", si), std::invalid_argument);

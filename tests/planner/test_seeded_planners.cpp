@@ -2,15 +2,18 @@
 // and as PRM milestones.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
-
 #include <mutex>
+
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
 
-#include "ompl_ddp/planner/seeded_prm.h"
 #include "ompl_ddp/planner/objectives.h"
+#include "ompl_ddp/planner/planner_factory.h"
+#include "ompl_ddp/planner/seeded_prm.h"
 #include "ompl_ddp/planner/seeded_rrtstar.h"
 #include "ompl_ddp/planner/state_space.h"
 #include "planner_fixture.h"
@@ -154,4 +157,71 @@ TEST(SeededRRTstar, WithoutAValidSeedSolvesLikeItsUnseededSelf) {
     EXPECT_TRUE(std::isnan(rrt->getSeedCost())) << "the seed did not reach the goal";
     EXPECT_EQ(planner::validPrefixLength(*si, ss->getSolutionPath()), ss->getSolutionPath().getStateCount());
   }
+}
+
+namespace {
+
+// A property of the planner's data, as a number.
+double plannerProperty(const ob::Planner& p, const std::string& name) {
+  ob::PlannerData data(p.getSpaceInformation());
+  p.getPlannerData(data);
+  return std::stod(data.properties.at(name));
+}
+
+}  // namespace
+
+// Informed RRT*'s settings: the seed is the first solution, and the samples inside the seed's
+// informed set mix diffusion states with the objective's informed samples.
+TEST(SeededInformedRRTstar, MixesDiffusionStatesIntoItsInformedSamples) {
+  auto ss = makeSetup();
+  tp::setOpenQuery(*ss);
+  const auto& si = ss->getSpaceInformation();
+  const ob::OptimizationObjectivePtr objective = planner::makeObjective(si, planner::Objective::Clearance);
+  objective->setCostThreshold(ob::Cost(0.0));  // anytime: use the whole time
+  ss->setOptimizationObjective(objective);
+  planner::PlannerModels models;
+  models.sampler = plannerFixture().sampler;
+  models.options = fastOptions();
+  models.mix = {0.5, 0.005};
+  const ob::PlannerPtr p = planner::makePlanner("InformedRRTstar-seeded", si, models);
+  auto* rrt = dynamic_cast<planner::SeededRRTstar*>(p.get());
+  ASSERT_NE(rrt, nullptr);
+  ss->setPlanner(p);
+  CostLog log;
+  log.attach(*ss);
+  ASSERT_EQ(ss->solve(0.5), ob::PlannerStatus::EXACT_SOLUTION);
+  ASSERT_FALSE(std::isnan(rrt->getSeedCost())) << "the tiny model should solve the open query";
+  ASSERT_FALSE(log.costs.empty());
+  EXPECT_NEAR(log.costs.front(), rrt->getSeedCost(), 1e-9) << "the seed is the first solution";
+  for (std::size_t i = 1; i < log.costs.size(); ++i) EXPECT_LE(log.costs[i], log.costs[i - 1] + 1e-12);
+  const double drawn = plannerProperty(*rrt, "diffusion samples INTEGER");
+  const double iterations = rrt->numIterations();
+  // The open query's seed is nearly straight: its informed set is thin, and only diffusion states
+  // inside it are taken (DiffusionInformedSampler's own test counts the mix).
+  EXPECT_GT(drawn, 0.0) << "the planner samples through DiffusionInformedSampler";
+  EXPECT_LT(drawn, 0.6 * iterations) << drawn << " diffusion samples in " << iterations << " iterations";
+}
+
+// BIT* in SE(3): with an objective whose informed sampler gives up it plans and returns, query
+// after query; with OMPL's own path length objective it refuses (that sampler hangs in SE(3)).
+TEST(BITstar, PlansInSE3WithAnObjectiveWhoseSamplerGivesUp) {
+  auto ss = makeSetup();
+  tp::setAcross(*ss);
+  const auto& si = ss->getSpaceInformation();
+  ss->setPlanner(planner::makePlanner("BITstar", si));
+  for (planner::Objective objective : {planner::Objective::Length, planner::Objective::Clearance}) {
+    ss->setOptimizationObjective(planner::makeObjective(si, objective));
+    for (int query = 0; query < 2; ++query) {
+      ss->clear();
+      const auto t0 = std::chrono::steady_clock::now();
+      const ob::PlannerStatus status = ss->solve(0.5);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      EXPECT_LT(seconds, 2.0) << planner::toString(objective) << " query " << query;
+      EXPECT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << planner::toString(objective) << " query " << query;
+      EXPECT_EQ(planner::validPrefixLength(*si, ss->getSolutionPath()), ss->getSolutionPath().getStateCount());
+    }
+  }
+  ss->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  ss->clear();
+  EXPECT_EQ(ss->solve(0.2), ob::PlannerStatus::ABORT);
 }

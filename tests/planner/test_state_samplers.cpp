@@ -2,10 +2,12 @@
 // bounds, the configured mix, one sampler per thread.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/goals/GoalState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 
 #include "ompl_ddp/planner/diffusion_batch_cache.h"
 #include "ompl_ddp/planner/state_samplers.h"
@@ -171,6 +173,53 @@ TEST(DiffusionStateSampler, AllocatorsHandOutOneSamplerPerThreadSharingOneBatch)
   for (auto& th : threads) th.join();
   for (int b : bad) EXPECT_EQ(b, 0);
   EXPECT_EQ(p.paths->batchesSampled(), 1u) << "the threads waited for one batch instead of sampling four";
+}
+
+// Informed RRT*'s mix: every sample inside the informed set (heuristic solution cost within the
+// bounds), diffusion states at the ratio while they are inside, the objective's sampler otherwise.
+TEST(DiffusionInformedSampler, MixesDiffusionStatesInsideTheInformedSetWithInformedSamples) {
+  Problem p;
+  const auto& si = p.ss->getSpaceInformation();
+  const ob::ProblemDefinitionPtr& pdef = p.ss->getProblemDefinition();
+  const auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  pdef->setOptimizationObjective(objective);
+  ASSERT_EQ(p.paths->prepare(), planner::BatchStatus::Ready);
+  const ob::InformedSamplerPtr informed = objective->allocInformedStateSampler(pdef, 100);
+  planner::DiffusionInformedSampler sampler(pdef, 100, informed, p.paths, {0.5, 0.005});
+  ob::ScopedState<> s(si);
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    ASSERT_TRUE(sampler.sampleUniform(s.get(), objective->infiniteCost()));
+    ASSERT_TRUE(si->satisfiesBounds(s.get()));
+  }
+  EXPECT_NEAR(sampler.diffusionSamples() / static_cast<double>(n), 0.5, 0.05) << "without a bound every diffusion state is inside";
+
+  // A bound that half the batch's states meet: a diffusion sample meets it by the full heuristic
+  // (start to state to goal in SE(3)), every other sample by the objective's sampler's own.
+  std::vector<double> costs;
+  for (const ob::State* st : p.paths->batch()->free_states) costs.push_back(sampler.heuristicSolnCost(st).value());
+  std::nth_element(costs.begin(), costs.begin() + static_cast<long>(costs.size() / 2), costs.end());
+  const ob::Cost bound(costs[costs.size() / 2]);
+  const auto check = [&](const ob::Cost& lower, const ob::Cost& upper, int calls) {
+    unsigned long inside = 0;
+    for (int i = 0; i < calls; ++i) {
+      const unsigned long before = sampler.diffusionSamples();
+      const bool got = lower.value() > 0 ? sampler.sampleUniform(s.get(), lower, upper) : sampler.sampleUniform(s.get(), upper);
+      const bool diffusion = sampler.diffusionSamples() > before;
+      if (!got) continue;  // the objective's sampler may give up
+      const double c = (diffusion ? sampler.heuristicSolnCost(s.get()) : informed->heuristicSolnCost(s.get())).value();
+      EXPECT_LT(c, upper.value()) << (diffusion ? "diffusion" : "informed");
+      EXPECT_GE(c, lower.value()) << (diffusion ? "diffusion" : "informed");
+      inside += diffusion ? 1 : 0;
+    }
+    return inside;
+  };
+  const unsigned long inside = check(ob::Cost(0.0), bound, n);
+  EXPECT_GT(inside, static_cast<unsigned long>(n / 10));
+  EXPECT_LE(inside, static_cast<unsigned long>(0.56 * n));
+  check(ob::Cost(bound.value() * 0.98), bound, 200);  // between two bounds: nothing below the lower one
+  EXPECT_TRUE(sampler.hasInformedMeasure());
+  EXPECT_THROW(planner::DiffusionInformedSampler(pdef, 100, nullptr, p.paths, {}), std::invalid_argument);
 }
 
 TEST(DiffusionSamplingMix, RatioAndSpreadAreChecked) {

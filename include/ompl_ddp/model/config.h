@@ -57,7 +57,15 @@ enum class SceneInput {
   /// first step): 5 channels, whether an estimate is given, tanh(d / scene_distance_scale) and
   /// the field's gradient. The general model: trained on many scenes, it plans in new ones.
   Distance,
+  /// "distance-global": Distance's features at every state, and a code of the whole scene beside
+  /// the step and return embeddings: tanh(d / scene_distance_scale) min-pooled to a coarse grid
+  /// (kSceneCodeCells, about 4 cm cells), so that even the first step, which has no estimate to
+  /// read features at, knows where the obstacles and their gaps are. Eq-Net only.
+  DistanceGlobal,
 };
+
+/// The coarse grid of SceneInput::DistanceGlobal's scene code: cells along z, y, x.
+constexpr int kSceneCodeCells[3] = {8, 13, 5};
 
 const char* toString(Architecture a);
 const char* toString(Prediction p);
@@ -87,8 +95,12 @@ struct NetworkConfig {
   double scene_resolution{0.01};
   double scene_distance_scale{0.03};
 
-  /// The input channels of the scene: 5 for SceneInput::Distance, else 0.
-  int sceneChannels() const { return scene_input == SceneInput::Distance ? 5 : 0; }
+  /// The input channels of the scene: 5 for SceneInput::Distance and DistanceGlobal, else 0.
+  int sceneChannels() const { return scene_input == SceneInput::None ? 0 : 5; }
+  /// The length of the scene code: kSceneCodeCells' product for SceneInput::DistanceGlobal, else 0.
+  int sceneCodeSize() const {
+    return scene_input == SceneInput::DistanceGlobal ? kSceneCodeCells[0] * kSceneCodeCells[1] * kSceneCodeCells[2] : 0;
+  }
 
   /// Paths are padded internally to a multiple of this length (unet: one halving per level).
   int lengthMultiple() const {

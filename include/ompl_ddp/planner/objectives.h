@@ -23,15 +23,30 @@ struct ClearanceTerm {
 };
 
 /**
+   OMPL's path length whose informed sampler gives up after kMaxSampleAttempts attempts a
+   sample, whatever the planner asks for. OMPL 1.5's BIT* asks PathLengthDirectInfSampler for
+   UINT_MAX attempts; in SE(3), where that sampler draws the rotations uniformly, one call can
+   spend them all once the informed set is small (BIT* did not return here from a benchmark's
+   second query). RRT* asks for 100.
+*/
+class PathLengthObjective : public ompl::base::PathLengthOptimizationObjective {
+public:
+  static constexpr unsigned int kMaxSampleAttempts = 100;
+  explicit PathLengthObjective(const ompl::base::SpaceInformationPtr& si);
+  ompl::base::InformedSamplerPtr allocInformedStateSampler(const ompl::base::ProblemDefinitionPtr& pdef,
+                                                           unsigned int max_calls) const override;
+};
+
+/**
    Path length with a clearance term: a motion of length d between states a and b costs
    d · (1 + weight · (p(a) + p(b)) / 2) with p(s) = max(0, 1 − c(s) / reference)², c the
    SpaceInformation's clearance() (the trapezoid rule over the motion's ends). A path that runs
    along the obstacles at the margin pays up to (1 + weight) per metre, one with `reference` of
    clearance pays its length. Every cost is at least the path's length, so path length's
    admissible heuristics and its informed sampler (Informed RRT*, BIT*) stay admissible: they
-   are inherited.
+   are inherited, with PathLengthObjective's bound on the sampler's attempts.
 */
-class ClearanceLengthObjective : public ompl::base::PathLengthOptimizationObjective {
+class ClearanceLengthObjective : public PathLengthObjective {
 public:
   ClearanceLengthObjective(const ompl::base::SpaceInformationPtr& si, const ClearanceTerm& term);
   ompl::base::Cost motionCost(const ompl::base::State* s1, const ompl::base::State* s2) const override;
@@ -43,7 +58,8 @@ private:
   ClearanceTerm term_;
 };
 
-/// The objective by kind (term used by Clearance only), with an infinite cost threshold.
+/// The objective by kind (PathLengthObjective or ClearanceLengthObjective, the term used by
+/// Clearance only), with an infinite cost threshold.
 ompl::base::OptimizationObjectivePtr makeObjective(const ompl::base::SpaceInformationPtr& si, Objective objective,
                                                    const ClearanceTerm& term = {});
 

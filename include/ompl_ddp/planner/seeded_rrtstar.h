@@ -21,8 +21,9 @@ namespace ompl_ddp::planner {
    rest of the time rewiring and improving it, as RRT* does with its own first solution.
    Without a valid path the longest valid prefix nearest the goal is inserted instead. The
    random samples mix diffusion states with uniform ones (DiffusionStateSampler, parameters
-   diffusion_ratio and diffusion_spread); informed or rejection sampling, when enabled, takes
-   precedence over them. A path of your own can be given instead (setSeedPath()).
+   diffusion_ratio and diffusion_spread); with informed sampling (Informed RRT*'s settings) the
+   diffusion states inside the informed set mix with the objective's informed samples
+   (DiffusionInformedSampler) at the same ratio; rejection sampling alone takes precedence. A path of your own can be given instead (setSeedPath()).
 
    @par External documentation
    S. Karaman, E. Frazzoli, Sampling-based algorithms for optimal motion planning, IJRR 30(7),

@@ -10,6 +10,7 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/ValidStateSampler.h>
+#include <ompl/base/samplers/InformedStateSampler.h>
 
 #include "ompl_ddp/planner/diffusion_batch_cache.h"
 
@@ -81,6 +82,36 @@ public:
 private:
   DiffusionDraws draws_;
   ompl::base::ValidStateSamplerPtr uniform_;
+  ompl::RNG rng_;
+};
+
+/// The informed planners' (Informed RRT*) mix: with probability `ratio` a diffusion state inside
+/// the informed set (its heuristic solution cost within the bounds; a few draws are tried), else
+/// the objective's own informed sample (`informed`, e.g. OMPL's PathLengthDirectInfSampler).
+/// Every sample lies in the informed set as the objective's sampler's do, and 1 − ratio of
+/// them are that sampler's, so informed sampling keeps its guarantees; the measure is
+/// `informed`'s.
+class DiffusionInformedSampler : public ompl::base::InformedSampler {
+public:
+  /// Throws std::invalid_argument for a bad mix or a null `informed`.
+  DiffusionInformedSampler(const ompl::base::ProblemDefinitionPtr& pdef, unsigned int max_calls, ompl::base::InformedSamplerPtr informed,
+                           std::shared_ptr<DiffusionBatchCache> paths, const DiffusionSamplingMix& mix);
+
+  bool sampleUniform(ompl::base::State* state, const ompl::base::Cost& max_cost) override;
+  bool sampleUniform(ompl::base::State* state, const ompl::base::Cost& min_cost, const ompl::base::Cost& max_cost) override;
+  bool hasInformedMeasure() const override { return informed_->hasInformedMeasure(); }
+  double getInformedMeasure(const ompl::base::Cost& current_cost) const override {
+    return informed_->getInformedMeasure(current_cost);
+  }
+
+  unsigned long diffusionSamples() const { return draws_.count(); }
+
+private:
+  /// A diffusion state whose heuristic cost is within [min_cost, max_cost), in a few draws.
+  bool drawInside(ompl::base::State* state, const ompl::base::Cost& min_cost, const ompl::base::Cost& max_cost);
+
+  ompl::base::InformedSamplerPtr informed_;
+  DiffusionDraws draws_;
   ompl::RNG rng_;
 };
 
