@@ -29,6 +29,28 @@ data::GenerateOptions fewPaths(std::int64_t paths, int length) {
   return g;
 }
 
+// A tiny model of scene input: 16 channels, one block, 20 diffusion steps, pauses of up to
+// `pause` states at the goal (half that at the start).
+model::TrainOptions tinySceneModel(const std::string& data, const std::string& out, model::SceneInput input, int steps, int pause) {
+  model::TrainOptions t;
+  t.data = data;
+  t.out = out;
+  t.steps = steps;
+  t.network.base_dim = 16;
+  t.network.blocks = 1;
+  t.network.kernel = 3;
+  t.network.scene_input = input;
+  t.network.scene_resolution = 0.02;
+  t.train.diffusion_steps = 20;
+  t.train.batch = 8;
+  t.train.max_inpaint = 4;
+  t.train.max_free_pause = pause;
+  t.train.max_free_pause_start = pause / 2;
+  t.checkpoint_every = 1000;
+  t.progress = false;
+  return t;
+}
+
 }  // namespace
 
 TEST(SceneFeatures, AreTheGridsInterpolationAtTheEstimatesPositions) {
@@ -102,22 +124,7 @@ TEST(SceneCode, IsTheNearestObstaclesDistanceInEachCoarseCell) {
 TEST(GeneralModel, TrainsOnManyScenesAndPlansInAnUnseenOne) {
   TempDir dir("general_model");
   data::writeDataset(data::generateDataset(scene::randomScenes(12, 3), "random:12@3", fewPaths(600, 48)), dir.file("many.npz"));
-  model::TrainOptions t;
-  t.data = dir.file("many.npz");
-  t.out = dir.file("general.ckpt");
-  t.steps = 30;
-  t.network.base_dim = 16;
-  t.network.blocks = 1;
-  t.network.kernel = 3;
-  t.network.scene_input = model::SceneInput::Distance;
-  t.network.scene_resolution = 0.02;
-  t.train.diffusion_steps = 20;
-  t.train.batch = 8;
-  t.train.max_inpaint = 4;
-  t.train.max_free_pause = 8;
-  t.train.max_free_pause_start = 4;
-  t.checkpoint_every = 1000;
-  t.progress = false;
+  model::TrainOptions t = tinySceneModel(dir.file("many.npz"), dir.file("general.ckpt"), model::SceneInput::Distance, 30, 8);
   model::train(t);
   const auto general = model::DiffusionModel::load(dir.file("general.ckpt"));
   EXPECT_EQ(general->info().scene.scope, model::ModelScope::Workspace);
@@ -187,22 +194,7 @@ TEST(GeneralModel, AModelOfAnEmptySceneMayPlanAnywhereInItsWorkspace) {
 TEST(GeneralModel, TheSceneCodeReachesThePredictionOfEveryState) {
   TempDir dir("global_model");
   data::writeDataset(data::generateDataset(scene::randomScenes(6, 5), "random:6@5", fewPaths(300, 32)), dir.file("many.npz"));
-  model::TrainOptions t;
-  t.data = dir.file("many.npz");
-  t.out = dir.file("global.ckpt");
-  t.steps = 10;
-  t.network.base_dim = 16;
-  t.network.blocks = 1;
-  t.network.kernel = 3;
-  t.network.scene_input = model::SceneInput::DistanceGlobal;
-  t.network.scene_resolution = 0.02;
-  t.train.diffusion_steps = 20;
-  t.train.batch = 8;
-  t.train.max_inpaint = 4;
-  t.train.max_free_pause = 4;
-  t.train.max_free_pause_start = 2;
-  t.checkpoint_every = 1000;
-  t.progress = false;
+  model::TrainOptions t = tinySceneModel(dir.file("many.npz"), dir.file("global.ckpt"), model::SceneInput::DistanceGlobal, 10, 4);
   model::train(t);
   const auto global = model::DiffusionModel::load(dir.file("global.ckpt"));
   EXPECT_EQ(global->info().network.scene_input, model::SceneInput::DistanceGlobal);
