@@ -9,7 +9,12 @@ median over every run of every log is drawn against time; a run without a soluti
 infinite. Planners without a progress trace (RRTConnect) appear as a marker: the median time and
 cost of their simplified path ("time with simplification", "simplified cost") where the log has
 them. One panel per argument; logs joined by commas (the same scene and queries, other planners)
-share a panel. Needs matplotlib (Debian's python3-matplotlib lives in /usr/bin/python3).
+share a panel; a planner that two logs of a panel share is named with the second log's time
+limit too (a longer budget, say). Each curve ends at its log's time limit. For each panel it
+also prints a table: per planner, the runs whose best
+cost came within 5 % of that best and the median time at which they first did, and the median
+over all runs, counting a run that never got there as beyond its budget ("> T s").
+Needs matplotlib (Debian's python3-matplotlib lives in /usr/bin/python3).
 """
 import math
 import statistics
@@ -25,10 +30,12 @@ def read_log(path):
     """{planner: {"runs": [dict of run properties], "traces": [[(time, cost)]]}} and the experiment name."""
     with open(path) as f:
         lines = [line.rstrip("\n") for line in f]
-    planners, i, name = {}, 0, path
+    planners, i, name, limit = {}, 0, path, math.nan
     while i < len(lines) and not lines[i].endswith(" planners"):
         if lines[i].startswith("Experiment "):
             name = lines[i][len("Experiment "):]
+        if lines[i].endswith(" seconds per run"):
+            limit = float(lines[i].split()[0])
         i += 1
     count = int(lines[i].split()[0])
     i += 1
@@ -66,7 +73,7 @@ def read_log(path):
         while i < len(lines) and lines[i] != ".":
             i += 1
         i += 1
-        planners[planner] = {"runs": runs, "traces": traces}
+        planners[planner] = {"runs": runs, "traces": traces, "limit": limit}
     return name, planners
 
 
@@ -89,6 +96,35 @@ def best_per_query(planners):
     return best
 
 
+def first_within(trace, ref, factor=1.05):
+    """The first time the trace's cost is within factor x ref, or None."""
+    for t, c in trace:
+        if math.isfinite(c) and c <= factor * ref:
+            return t
+    return None
+
+
+def reach_table(name, planners):
+    """Markdown rows: planner, runs within 5 %, median time of those, median over all runs."""
+    best = best_per_query(planners)
+    print(f"\n{name}: within 5 % of the best cost any run reached on the query\n")
+    print("| planner | within 5 % | median time of those (s) | median over all runs (s) |")
+    print("| --- | --- | --- | --- |")
+    for planner, data in planners.items():
+        if not data["traces"]:
+            continue
+        times, budget = [], data["limit"]
+        for run, trace in zip(data["runs"], data["traces"]):
+            ref = best.get(run.get("query", "0"), math.nan)
+            times.append(first_within(trace, ref) if math.isfinite(ref) else None)
+        reached = sorted(t for t in times if t is not None)
+        ordered = reached + [math.inf] * (len(times) - len(reached))
+        overall = statistics.median(ordered) if ordered else math.nan
+        overall_text = f"> {budget:g} (the time limit)" if math.isinf(overall) else f"{overall:.3f}"
+        of_those = f"{statistics.median(reached):.3f}" if reached else "—"
+        print(f"| {planner} | {len(reached)}/{len(times)} | {of_those} | {overall_text} |")
+
+
 def panel(ax, name, planners):
     best = best_per_query(planners)
     end = max((t for d in planners.values() for tr in d["traces"] for t, _ in tr), default=2.0)
@@ -100,13 +136,16 @@ def panel(ax, name, planners):
                 ref = best.get(run.get("query", "0"), math.nan)
                 row, j, current = [], 0, math.inf
                 for t in grid:
+                    if t > data["limit"] + 1e-9:
+                        break
                     while j < len(trace) and trace[j][0] <= t + 1e-9:
                         current = trace[j][1]
                         j += 1
                     row.append(current / ref if math.isfinite(ref) else math.nan)
                 series.append(row)
-            medians = [statistics.median([r[k] for r in series]) for k in range(len(grid))]
-            ax.plot(grid, medians, label=planner, linestyle="--" if "seeded" not in planner else "-")
+            steps = min(len(r) for r in series)
+            medians = [statistics.median([r[k] for r in series]) for k in range(steps)]
+            ax.plot(grid[:steps], medians, label=planner, linestyle="--" if "seeded" not in planner else "-")
         else:
             times = [number(r, "time with simplification") for r in data["runs"]]
             costs = [number(r, "simplified cost") / best.get(r.get("query", "0"), math.nan) for r in data["runs"]]
@@ -132,9 +171,13 @@ def main():
     for ax, arg in zip(axes[0], logs):
         planners, name = {}, ""
         for log in arg.split(","):
-            name, more = read_log(log)
-            planners.update(more)
+            log_name, more = read_log(log)
+            name = name or log_name
+            for planner, data in more.items():
+                key = planner if planner not in planners else f"{planner} ({data['limit']:g} s runs)"
+                planners[key] = data
         panel(ax, name, planners)
+        reach_table(name, planners)
     fig.tight_layout()
     fig.savefig(sys.argv[1], dpi=110)
     print(f"figure: {sys.argv[1]}")
