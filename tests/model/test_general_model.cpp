@@ -51,6 +51,29 @@ model::TrainOptions tinySceneModel(const std::string& data, const std::string& o
   return t;
 }
 
+// A model's sampler in a scene, two paths of a query across it.
+struct UnseenScene {
+  sampling::DiffusionSampler sampler;
+  sampling::SamplerOptions options;
+  geometry::Pose start{Eigen::Vector3d(0.35, -0.2, 0.35), Eigen::Quaterniond::Identity()};
+  geometry::Pose goal{Eigen::Vector3d(0.45, 0.2, 0.5), Eigen::Quaterniond::Identity()};
+
+  UnseenScene(std::shared_ptr<const model::DiffusionModel> model, const scene::Scene& scene, int horizon, int steps, int harmonize)
+      : sampler(std::make_shared<const scene::CollisionWorld>(scene), modelSet(std::move(model))) {
+    options.horizon = horizon;
+    options.samples = 2;
+    options.steps = steps;
+    options.harmonize = harmonize;
+  }
+  sampling::SampleResult sample() const { return sampler.sample(start, goal, options); }
+
+  static sampling::ModelSet modelSet(std::shared_ptr<const model::DiffusionModel> model) {
+    sampling::ModelSet set;
+    set.dense = std::move(model);
+    return set;
+  }
+};
+
 }  // namespace
 
 TEST(SceneFeatures, AreTheGridsInterpolationAtTheEstimatesPositions) {
@@ -132,23 +155,14 @@ TEST(GeneralModel, TrainsOnManyScenesAndPlansInAnUnseenOne) {
 
   const scene::Scene unseen = scene::randomScene(99, 0);
   EXPECT_NO_THROW(general->checkScene(unseen));
-  sampling::ModelSet set;
-  set.dense = general;
-  const sampling::DiffusionSampler sampler(std::make_shared<const scene::CollisionWorld>(unseen), set);
-  ASSERT_NE(sampler.sceneGrid(*general), nullptr);
-  sampling::SamplerOptions o;
-  o.horizon = 48;
-  o.samples = 2;
-  o.steps = 4;
-  o.harmonize = 1;
-  const geometry::Pose start(Eigen::Vector3d(0.35, -0.2, 0.35), Eigen::Quaterniond::Identity());
-  const geometry::Pose goal(Eigen::Vector3d(0.45, 0.2, 0.5), Eigen::Quaterniond::Identity());
-  const auto r = sampler.sample(start, goal, o);
+  const UnseenScene u(general, unseen, 48, 4, 1);
+  ASSERT_NE(u.sampler.sceneGrid(*general), nullptr);
+  const auto r = u.sample();
   ASSERT_EQ(r.paths.size(), 2u);
-  EXPECT_EQ(r.paths[0].front().position, start.position);
-  EXPECT_EQ(r.paths[0].back().position, goal.position);
+  EXPECT_EQ(r.paths[0].front().position, u.start.position);
+  EXPECT_EQ(r.paths[0].back().position, u.goal.position);
   // The same seed gives the same paths (the features are a function of the estimate).
-  EXPECT_EQ(sampler.sample(start, goal, o).paths[1].at(20).position, r.paths[1].at(20).position);
+  EXPECT_EQ(u.sample().paths[1].at(20).position, r.paths[1].at(20).position);
 
   // A workspace the model was not trained on is refused, by name and with what it expected.
   scene::Scene wider = unseen;
@@ -199,20 +213,10 @@ TEST(GeneralModel, TheSceneCodeReachesThePredictionOfEveryState) {
   const auto global = model::DiffusionModel::load(dir.file("global.ckpt"));
   EXPECT_EQ(global->info().network.scene_input, model::SceneInput::DistanceGlobal);
 
-  sampling::ModelSet set;
-  set.dense = global;
-  const scene::Scene unseen = scene::randomScene(98, 0);
-  const sampling::DiffusionSampler sampler(std::make_shared<const scene::CollisionWorld>(unseen), set);
-  sampling::SamplerOptions o;
-  o.horizon = 32;
-  o.samples = 2;
-  o.steps = 3;
-  o.harmonize = 0;
-  const geometry::Pose start(Eigen::Vector3d(0.35, -0.2, 0.35), Eigen::Quaterniond::Identity());
-  const geometry::Pose goal(Eigen::Vector3d(0.45, 0.2, 0.5), Eigen::Quaterniond::Identity());
-  const auto r = sampler.sample(start, goal, o);
+  const UnseenScene u(global, scene::randomScene(98, 0), 32, 3, 0);
+  const auto r = u.sample();
   ASSERT_EQ(r.paths.size(), 2u);
-  EXPECT_EQ(r.paths[0].back().position, goal.position);
+  EXPECT_EQ(r.paths[0].back().position, u.goal.position);
 
   // The same paths and step under two scenes' codes: every state's prediction changes.
   model::Denoiser net = model::makeDenoiser(t.network);
