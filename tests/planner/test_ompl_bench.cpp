@@ -148,6 +148,42 @@ TEST(OmplBench, TheLogLoadsIntoOmplBenchmarkStatisticsAsOneExperimentWithTheQuer
   EXPECT_NE(q.output.find("margin 0.01"), std::string::npos) << q.output;
 }
 
+// scripts/plot_cost_traces.py on two logs of the same queries (the second with a longer budget):
+// one figure, and the table of runs within 5 % of each query's best, the planner the logs share
+// named with the second's time limit, never-reaching runs counted beyond the limit.
+TEST(OmplBench, TheCostTraceScriptDrawsAndTabulatesTimeToWithinFivePercent) {
+  if (runCommand(std::string(PYTHON3) + " -c 'import matplotlib'").exit_code != 0) GTEST_SKIP() << "no matplotlib";
+  TempDir dir("cost_traces");
+  const std::string base = std::string(DDP_EXE) + " bench --scene " + tinyModels().scene + " --models " + tinyModels().dir +
+                           " --query across --runs 2 --horizon 32 --samples 4 --steps 10 --quiet --objective clearance --ompl-seed 1";
+  const auto a = runCommand(base + " --planners RRTstar,RRTstar-seeded,RRTConnect --time 0.3 --out " + dir.file("a.log"));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const auto b = runCommand(base + " --planners RRTstar --time 0.6 --out " + dir.file("b.log"));
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const std::string png = dir.file("traces.png");
+  const auto r = runCommand(std::string(PYTHON3) + " " + OMPL_DDP_SOURCE_DIR + "/scripts/plot_cost_traces.py " + png + " " +
+                            dir.file("a.log") + "," + dir.file("b.log"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(png));
+  EXPECT_NE(r.output.find("| planner | within 5 % | median time of those (s) | median over all runs (s) |"), std::string::npos)
+      << r.output;
+  int reaching = 0;  // the run of the best cost is within 5 % of it, at least
+  for (const std::string row : {"| RRTstar | ", "| RRTstar-seeded | ", "| RRTstar (0.6 s runs) | "}) {
+    const std::size_t at = r.output.find(row);
+    ASSERT_NE(at, std::string::npos) << row << " missing:\n" << r.output;
+    const std::string line = r.output.substr(at, r.output.find('\n', at) - at);
+    EXPECT_NE(line.find("/2 |"), std::string::npos) << "two runs: " << line;
+    if (line.find("| 0/2 |") != std::string::npos) {
+      const std::string limit = row.find("0.6 s runs") != std::string::npos ? "> 0.6 (the time limit)" : "> 0.3 (the time limit)";
+      EXPECT_NE(line.find(limit), std::string::npos) << "never within 5 %: beyond its limit: " << line;
+    } else {
+      ++reaching;
+    }
+  }
+  EXPECT_GE(reaching, 1) << r.output;
+  EXPECT_EQ(r.output.find("| RRTConnect |"), std::string::npos) << "no progress trace: a marker, not a row\n" << r.output;
+}
+
 // Every run's path is also simplified, in the same run: RRT's paths are measurably longer than
 // their simplified copies, and the simplification's time is counted in the simplified path's.
 TEST(OmplBench, EverySolutionIsSimplifiedAndTheSimplificationIsTimed) {
