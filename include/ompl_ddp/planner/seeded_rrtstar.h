@@ -23,7 +23,8 @@ namespace ompl_ddp::planner {
    random samples mix diffusion states with uniform ones (DiffusionStateSampler, parameters
    diffusion_ratio and diffusion_spread); with informed sampling (Informed RRT*'s settings) the
    diffusion states inside the informed set mix with the objective's informed samples
-   (DiffusionInformedSampler) at the same ratio; rejection sampling alone takes precedence. A path of your own can be given instead (setSeedPath()).
+   (DiffusionInformedSampler) at the same ratio; rejection sampling alone takes precedence.
+   A path of your own can be given instead (setSeedPath()).
 
    @par External documentation
    S. Karaman, E. Frazzoli, Sampling-based algorithms for optimal motion planning, IJRR 30(7),
