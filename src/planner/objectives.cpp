@@ -56,6 +56,10 @@ ob::Cost ClearanceLengthObjective::motionCost(const ob::State* s1, const ob::Sta
   return ob::Cost(d * (1.0 + term_.weight * 0.5 * (penalty(s1) + penalty(s2))));
 }
 
+ob::Cost ClearanceLengthObjective::motionCostHeuristic(const ob::State* s1, const ob::State* s2) const {
+  return ob::Cost(si_->distance(s1, s2));
+}
+
 ob::OptimizationObjectivePtr makeObjective(const ob::SpaceInformationPtr& si, Objective objective, const ClearanceTerm& term) {
   ob::OptimizationObjectivePtr o;
   if (objective == Objective::Clearance) {

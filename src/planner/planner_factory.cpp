@@ -36,11 +36,16 @@ bool contains(const std::vector<std::string>& names, const std::string& name) {
 // its nearest-neighbour structure, which the planner changes meanwhile (a crash in SE(3) here),
 // whereas the best cost is one number. Outside a space of positions alone it needs an
 // objective whose informed sampler gives up (PathLengthObjective): OMPL 1.5's BIT* asks the
-// sampler for UINT_MAX attempts, and in SE(3) OMPL's own path-length sampler then hangs.
+// sampler for UINT_MAX attempts, and in SE(3) OMPL's own path-length sampler then hangs. There
+// it also drops its unconnected samples when it prunes (OMPL's drop_unconnected_samples_on_prune,
+// which a parameter file may turn off again): otherwise a prune takes the samples that left the
+// informed set out of its nearest-neighbour structure one at a time, with rebuilds on the way,
+// and the solve overran a 0.3 s budget by up to 4.5 s here.
 class ProgressSafeBITstar : public og::BITstar {
 public:
   explicit ProgressSafeBITstar(const ob::SpaceInformationPtr& si) : og::BITstar(si) {
     setUseKNearest(false);  // the r-disc version, the one OMPL names BITstar
+    if (si->getStateSpace()->getType() != ob::STATE_SPACE_REAL_VECTOR) setDropSamplesOnPrune(true);
     for (auto it = plannerProgressProperties_.begin(); it != plannerProgressProperties_.end();) {
       it = it->first == "best cost DOUBLE" ? std::next(it) : plannerProgressProperties_.erase(it);
     }

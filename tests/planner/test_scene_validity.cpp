@@ -172,3 +172,29 @@ TEST(ClearanceObjective, CostsTheLengthTimesOnePlusTheWeightedShortfallAndNeverL
   EXPECT_THROW((planner::ClearanceTerm{1.0, 0.0}.validate()), std::invalid_argument);
   EXPECT_THROW((planner::ClearanceTerm{1.0, std::nan("")}.validate()), std::invalid_argument);
 }
+
+// The heuristic of a motion is its length: a lower bound on the cost of any path between its ends
+// (a detour away from the obstacle can cost less than the straight motion past it), and free of
+// the clearance queries that motionCost makes, since BIT* and Informed RRT* call it for every edge
+// they order or prune.
+TEST(ClearanceObjective, TheMotionHeuristicIsTheLengthALowerBoundThatQueriesNoClearance) {
+  auto ss = makeSetup(true);
+  const auto& si = ss->getSpaceInformation();
+  const planner::ClearanceLengthObjective objective(si, planner::ClearanceTerm{2.0, 0.1});
+  const auto a = stateAt(si, {0.35, 0.0, 0.47});
+  const auto b = stateAt(si, {0.40, 0.0, 0.47});
+  EXPECT_NEAR(objective.motionCostHeuristic(a.get(), b.get()).value(), 0.05, 1e-12);
+  EXPECT_GT(objective.motionCost(a.get(), b.get()).value(), 0.06);
+  struct CountingChecker : ob::StateValidityChecker {
+    explicit CountingChecker(const ob::SpaceInformationPtr& s) : ob::StateValidityChecker(s) {}
+    bool isValid(const ob::State*) const override { return true; }
+    double clearance(const ob::State*) const override { return ++count, 0.0; }
+    mutable int count{0};
+  };
+  auto counting = std::make_shared<CountingChecker>(si);
+  si->setStateValidityChecker(counting);
+  objective.motionCostHeuristic(a.get(), b.get());
+  EXPECT_EQ(counting->count, 0);
+  objective.motionCost(a.get(), b.get());
+  EXPECT_EQ(counting->count, 2) << "the checker is the one the objective asks";
+}

@@ -5,11 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <string>
 
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
 
 #include "ompl_ddp/planner/objectives.h"
 #include "ompl_ddp/planner/planner_factory.h"
@@ -203,22 +205,39 @@ TEST(SeededInformedRRTstar, MixesDiffusionStatesIntoItsInformedSamples) {
 }
 
 // BIT* in SE(3): with an objective whose informed sampler gives up it plans and returns, query
-// after query; with OMPL's own path length objective it refuses (that sampler hangs in SE(3)).
+// after query, and keeps to its budget once it prunes (after the first solution; it drops its
+// unconnected samples there); with OMPL's own path length objective it refuses (that sampler
+// hangs in SE(3)).
 TEST(BITstar, PlansInSE3WithAnObjectiveWhoseSamplerGivesUp) {
   auto ss = makeSetup();
   tp::setAcross(*ss);
   const auto& si = ss->getSpaceInformation();
-  ss->setPlanner(planner::makePlanner("BITstar", si));
+  const ob::PlannerPtr p = planner::makePlanner("BITstar", si);
+  EXPECT_TRUE(p->as<og::BITstar>()->getDropSamplesOnPrune());
+  EXPECT_FALSE(planner::makePlanner("BITstar", makeSetup(true)->getSpaceInformation())->as<og::BITstar>()->getDropSamplesOnPrune())
+      << "OMPL's default among positions";
+  ss->setPlanner(p);
+  const auto timedSolve = [&](double budget, double* seconds) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const ob::PlannerStatus status = ss->solve(budget);
+    *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return status;
+  };
   for (planner::Objective objective : {planner::Objective::Length, planner::Objective::Clearance}) {
-    ss->setOptimizationObjective(planner::makeObjective(si, objective));
-    for (int query = 0; query < 2; ++query) {
+    const auto o = planner::makeObjective(si, objective);
+    ss->setOptimizationObjective(o);
+    for (int query = 0; query < 3; ++query) {
+      const std::string what = std::string(planner::toString(objective)) + " query " + std::to_string(query);
       ss->clear();
-      const auto t0 = std::chrono::steady_clock::now();
-      const ob::PlannerStatus status = ss->solve(0.5);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      EXPECT_LT(seconds, 2.0) << planner::toString(objective) << " query " << query;
-      EXPECT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << planner::toString(objective) << " query " << query;
+      // The threshold is infinite: the first solution ends the solve, however long it takes here.
+      double seconds = 0;
+      ASSERT_EQ(timedSolve(20.0, &seconds), ob::PlannerStatus::EXACT_SOLUTION) << what;
       EXPECT_EQ(planner::validPrefixLength(*si, ss->getSolutionPath()), ss->getSolutionPath().getStateCount());
+      // Anytime from there: it samples the informed set and prunes, and ends near its budget.
+      o->setCostThreshold(ob::Cost(0.0));
+      EXPECT_EQ(timedSolve(0.3, &seconds), ob::PlannerStatus::EXACT_SOLUTION) << what;
+      EXPECT_LT(seconds, 0.8) << what;
+      o->setCostThreshold(o->infiniteCost());
     }
   }
   ss->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));

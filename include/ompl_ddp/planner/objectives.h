@@ -43,13 +43,18 @@ public:
    SpaceInformation's clearance() (the trapezoid rule over the motion's ends). A path that runs
    along the obstacles at the margin pays up to (1 + weight) per metre, one with `reference` of
    clearance pays its length. Every cost is at least the path's length, so path length's
-   admissible heuristics and its informed sampler (Informed RRT*, BIT*) stay admissible: they
-   are inherited, with PathLengthObjective's bound on the sampler's attempts.
+   heuristics and its informed sampler (Informed RRT*, BIT*) are admissible here: the sampler is
+   inherited, with PathLengthObjective's bound on its attempts, and motionCostHeuristic is the
+   motion's length (OMPL's path length returns motionCost there, which for this objective is
+   neither a lower bound, a detour away from an obstacle can cost less than the straight motion
+   past it, nor cheap: two clearance queries for every edge BIT* orders).
 */
 class ClearanceLengthObjective : public PathLengthObjective {
 public:
   ClearanceLengthObjective(const ompl::base::SpaceInformationPtr& si, const ClearanceTerm& term);
   ompl::base::Cost motionCost(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  /// The motion's length: admissible, and no clearance query.
+  ompl::base::Cost motionCostHeuristic(const ompl::base::State* s1, const ompl::base::State* s2) const override;
   /// p(s) of the formula above.
   double penalty(const ompl::base::State* s) const;
   const ClearanceTerm& term() const { return term_; }
