@@ -2,6 +2,7 @@
 """Median best cost against time, per planner, from ddp bench logs (ompl::tools::Benchmark format).
 
 usage: plot_cost_traces.py OUT.png LOG[,LOG...] [LOG[,LOG...] ...]
+       (LOG is a path, or PATH@PLANNER+PLANNER... to take only those planners of it)
 
 Each run's "best cost" progress trace (sampled every 0.05 s by OMPL's Benchmark) is divided by
 the best cost any run of any planner reached on the same query (run property "query"), and the
@@ -10,7 +11,9 @@ infinite. Planners without a progress trace (RRTConnect) appear as a marker: the
 cost of their simplified path ("time with simplification", "simplified cost") where the log has
 them. One panel per argument; logs joined by commas (the same scene and queries, other planners)
 share a panel; a planner that two logs of a panel share is named with the second log's time
-limit too (a longer budget, say). Each curve ends at its log's time limit. For each panel it
+limit too (a longer budget, say); PATH@A+B takes planners A and B alone from a log (the
+planners that a later measurement of the same queries replaces). Each curve ends at its log's
+time limit. For each panel it
 also prints a table: per planner, the runs whose best
 cost came within 5 % of that best and the median time at which they first did, and the median
 over all runs, counting a run that never got there as beyond its budget ("> T s").
@@ -171,7 +174,14 @@ def main():
     for ax, arg in zip(axes[0], logs):
         planners, name = {}, ""
         for log in arg.split(","):
-            log_name, more = read_log(log)
+            path, _, chosen = log.partition("@")
+            log_name, more = read_log(path)
+            if chosen:
+                wanted = chosen.split("+")
+                missing = [p for p in wanted if p not in more]
+                if missing:
+                    sys.exit(f"{path}: no planner {', '.join(missing)} (it has: {', '.join(more)})")
+                more = {p: more[p] for p in wanted}
             name = name or log_name
             for planner, data in more.items():
                 key = planner if planner not in planners else f"{planner} ({data['limit']:g} s runs)"

@@ -150,7 +150,8 @@ TEST(OmplBench, TheLogLoadsIntoOmplBenchmarkStatisticsAsOneExperimentWithTheQuer
 
 // scripts/plot_cost_traces.py on two logs of the same queries (the second with a longer budget):
 // one figure, and the table of runs within 5 % of each query's best, the planner the logs share
-// named with the second's time limit, never-reaching runs counted beyond the limit.
+// named with the second's time limit, never-reaching runs counted beyond the limit; a log's
+// planners chosen by name.
 TEST(OmplBench, TheCostTraceScriptDrawsAndTabulatesTimeToWithinFivePercent) {
   if (runCommand(std::string(PYTHON3) + " -c 'import matplotlib'").exit_code != 0) GTEST_SKIP() << "no matplotlib";
   TempDir dir("cost_traces");
@@ -182,6 +183,16 @@ TEST(OmplBench, TheCostTraceScriptDrawsAndTabulatesTimeToWithinFivePercent) {
   }
   EXPECT_GE(reaching, 1) << r.output;
   EXPECT_EQ(r.output.find("| RRTConnect |"), std::string::npos) << "no progress trace: a marker, not a row\n" << r.output;
+  // LOG@A+B takes those planners alone from a log; a planner it does not have is named.
+  const std::string script = std::string(PYTHON3) + " " + OMPL_DDP_SOURCE_DIR + "/scripts/plot_cost_traces.py " + png + " ";
+  const auto some = runCommand(script + dir.file("a.log") + "@RRTstar-seeded+RRTConnect," + dir.file("b.log"));
+  ASSERT_EQ(some.exit_code, 0) << some.output;
+  EXPECT_NE(some.output.find("| RRTstar-seeded | "), std::string::npos) << some.output;
+  EXPECT_NE(some.output.find("| RRTstar | "), std::string::npos) << "b.log's RRT*, now the first of its name\n" << some.output;
+  EXPECT_EQ(some.output.find("0.6 s runs"), std::string::npos) << "a.log's RRT* left out\n" << some.output;
+  const auto bad = runCommand(script + dir.file("a.log") + "@PRM");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("a.log: no planner PRM (it has: RRTstar, RRTstar-seeded, RRTConnect)"), std::string::npos) << bad.output;
 }
 
 // Every run's path is also simplified, in the same run: RRT's paths are measurably longer than
