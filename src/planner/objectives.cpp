@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <ompl/base/samplers/informed/PathLengthDirectInfSampler.h>
+
 #include "ompl_ddp/util/format.h"
 
 namespace ompl_ddp::planner {
@@ -32,10 +34,42 @@ void ClearanceTerm::validate() const {
   }
 }
 
+namespace {
+
+// OMPL's direct informed sampler, whose sampling between two costs (BIT*'s only) keeps a state
+// whose whole-state heuristic (start → state → goal, rotations included) lies between them.
+// OMPL's measures the state by its positions alone, but BIT* 1.5 sets the lower cost to its
+// start's cost-to-go in the whole space: where the goal's rotation differs, no position reaches
+// it, and BIT* drew no sample at all.
+class WholeStateInfSampler : public ob::PathLengthDirectInfSampler {
+public:
+  static constexpr int kDraws = 10;
+  using ob::PathLengthDirectInfSampler::PathLengthDirectInfSampler;
+
+  bool sampleUniform(ob::State* state, const ob::Cost& max_cost) override {
+    return ob::PathLengthDirectInfSampler::sampleUniform(state, max_cost);
+  }
+
+  bool sampleUniform(ob::State* state, const ob::Cost& min_cost, const ob::Cost& max_cost) override {
+    for (int draw = 0; draw < kDraws; ++draw) {
+      if (!sampleUniform(state, max_cost)) continue;
+      const ob::Cost h = ob::InformedSampler::heuristicSolnCost(state);
+      if (!opt_->isCostBetterThan(h, min_cost) && opt_->isCostBetterThan(h, max_cost)) return true;
+    }
+    return false;
+  }
+};
+
+}  // namespace
+
 PathLengthObjective::PathLengthObjective(const ob::SpaceInformationPtr& si) : ob::PathLengthOptimizationObjective(si) {}
 
 ob::InformedSamplerPtr PathLengthObjective::allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls) const {
-  return ob::PathLengthOptimizationObjective::allocInformedStateSampler(pdef, std::min(max_calls, kMaxSampleAttempts));
+  const unsigned int attempts = std::min(max_calls, kMaxSampleAttempts);
+  if (si_->getStateSpace()->getType() == ob::STATE_SPACE_REAL_VECTOR) {
+    return ob::PathLengthOptimizationObjective::allocInformedStateSampler(pdef, attempts);
+  }
+  return std::make_shared<WholeStateInfSampler>(pdef, attempts);
 }
 
 ClearanceLengthObjective::ClearanceLengthObjective(const ob::SpaceInformationPtr& si, const ClearanceTerm& term)

@@ -198,3 +198,35 @@ TEST(ClearanceObjective, TheMotionHeuristicIsTheLengthALowerBoundThatQueriesNoCl
   objective.motionCost(a.get(), b.get());
   EXPECT_EQ(counting->count, 2) << "the checker is the one the objective asks";
 }
+
+// The informed sampler of the project's objectives in SE(3), between two costs as BIT* asks:
+// with the lower cost at the start's whole-state cost-to-go (a goal turned by 2 rad, so that the
+// positions' detour alone never reaches it) it draws states, each of a whole-state heuristic in
+// [lower, upper); below the upper cost alone as OMPL's does.
+TEST(InformedSampler, BetweenTwoCostsMeasuresTheWholeStateAsBITstarDoes) {
+  auto ss = makeSetup();
+  const auto& si = ss->getSpaceInformation();
+  ob::ScopedState<> start(si), goal(si), s(si);
+  planner::setStatePose(*si->getStateSpace(), geometry::Pose(Eigen::Vector3d(0.3, -0.2, 0.4)), start.get());
+  planner::setStatePose(*si->getStateSpace(),
+                        geometry::Pose(Eigen::Vector3d(0.3, 0.2, 0.4), Eigen::Quaterniond(Eigen::AngleAxisd(2.0, Eigen::Vector3d::UnitZ()))),
+                        goal.get());
+  ss->setStartAndGoalStates(start, goal);
+  for (planner::Objective kind : {planner::Objective::Length, planner::Objective::Clearance}) {
+    const auto objective = planner::makeObjective(si, kind);
+    ss->getProblemDefinition()->setOptimizationObjective(objective);
+    const auto sampler = objective->allocInformedStateSampler(ss->getProblemDefinition(), 100);
+    const ob::Cost lower(si->distance(start.get(), goal.get()));
+    const ob::Cost upper(lower.value() + 1.0);
+    int drawn = 0;
+    for (int i = 0; i < 50; ++i) {
+      if (!sampler->sampleUniform(s.get(), lower, upper)) continue;
+      ++drawn;
+      const double h = si->distance(start.get(), s.get()) + si->distance(s.get(), goal.get());
+      EXPECT_GE(h, lower.value() - 1e-9);
+      EXPECT_LT(h, upper.value() + 1e-9);
+    }
+    EXPECT_GE(drawn, 25) << planner::toString(kind);
+    EXPECT_TRUE(sampler->sampleUniform(s.get(), objective->infiniteCost())) << "no solution yet: anywhere";
+  }
+}

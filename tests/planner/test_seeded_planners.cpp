@@ -206,8 +206,8 @@ TEST(SeededInformedRRTstar, MixesDiffusionStatesIntoItsInformedSamples) {
 
 // BIT* in SE(3): with an objective whose informed sampler gives up it plans and returns, query
 // after query, and keeps to its budget once it prunes (after the first solution; it drops its
-// unconnected samples there); with OMPL's own path length objective it refuses (that sampler
-// hangs in SE(3)).
+// unconnected samples there); it solves a goal whose rotation differs; with OMPL's own path
+// length objective it refuses (that sampler hangs in SE(3)).
 TEST(BITstar, PlansInSE3WithAnObjectiveWhoseSamplerGivesUp) {
   auto ss = makeSetup();
   tp::setAcross(*ss);
@@ -240,6 +240,20 @@ TEST(BITstar, PlansInSE3WithAnObjectiveWhoseSamplerGivesUp) {
       o->setCostThreshold(o->infiniteCost());
     }
   }
+  // A goal turned by 2 rad about z: BIT* samples only states whose whole-state heuristic is at
+  // least its start's cost-to-go, which the positions alone never reach.
+  const auto& across = plannerFixture().scene.query("across");
+  ob::ScopedState<> start(si), turned(si);
+  planner::setStatePose(*si->getStateSpace(), geometry::Pose(across.start.position), start.get());
+  planner::setStatePose(*si->getStateSpace(),
+                        geometry::Pose(across.goal.position, Eigen::Quaterniond(Eigen::AngleAxisd(2.0, Eigen::Vector3d::UnitZ()))),
+                        turned.get());
+  ss->setStartAndGoalStates(start, turned);
+  ss->setOptimizationObjective(planner::makeObjective(si, planner::Objective::Clearance));
+  ss->clear();
+  double seconds = 0;
+  EXPECT_EQ(timedSolve(20.0, &seconds), ob::PlannerStatus::EXACT_SOLUTION) << "a turned goal";
+  EXPECT_LT(seconds, 5.0);
   ss->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
   ss->clear();
   EXPECT_EQ(ss->solve(0.2), ob::PlannerStatus::ABORT);

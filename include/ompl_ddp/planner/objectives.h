@@ -27,7 +27,11 @@ struct ClearanceTerm {
    sample, whatever the planner asks for. OMPL 1.5's BIT* asks PathLengthDirectInfSampler for
    UINT_MAX attempts; in SE(3), where that sampler draws the rotations uniformly, one call can
    spend them all once the informed set is small (BIT* did not return here from a benchmark's
-   second query). RRT* asks for 100.
+   second query). RRT* asks for 100. Outside a space of positions its sampling between two
+   costs, which BIT* alone calls, keeps a sample whose whole-state heuristic (start → state →
+   goal, rotations included) is at least the lower cost: BIT* 1.5 sets that cost to the start's
+   whole-state cost-to-go, and OMPL's sampler compares it with the positions' heuristic alone,
+   so that BIT* drew no sample for a goal whose rotation differs by 1 rad or more.
 */
 class PathLengthObjective : public ompl::base::PathLengthOptimizationObjective {
 public:
