@@ -4,7 +4,8 @@
 usage: plot_cost_traces.py OUT.png LOG[,LOG...] [LOG[,LOG...] ...]
        (LOG is a path, or PATH@PLANNER+PLANNER... to take only those planners of it)
 
-Each run's "best cost" progress trace (sampled every 0.05 s by OMPL's Benchmark) is divided by
+Each run's "best cost" progress trace (sampled every 0.05 s by OMPL's Benchmark, and ending with
+the run's final cost at the run's end, which a late improvement leaves out of the samples) is divided by
 the best cost any run of any planner reached on the same query (run property "query"), and the
 median over every run of every log is drawn against time; a run without a solution yet counts as
 infinite. Planners without a progress trace (RRTConnect) appear as a marker: the median time and
@@ -76,6 +77,12 @@ def read_log(path):
         while i < len(lines) and lines[i] != ".":
             i += 1
         i += 1
+        # The trace is sampled every 0.05 s; an improvement after the last sample is in the run's
+        # final cost, which the run held at its end.
+        for run, trace in zip(runs, traces):
+            final, end = number(run, "final cost"), number(run, "time")
+            if math.isfinite(final) and final > 0 and math.isfinite(end) and (not trace or final < trace[-1][1]):
+                trace.append((max(end, trace[-1][0]) if trace else end, final))
         planners[planner] = {"runs": runs, "traces": traces, "limit": limit}
     return name, planners
 

@@ -193,6 +193,18 @@ TEST(OmplBench, TheCostTraceScriptDrawsAndTabulatesTimeToWithinFivePercent) {
   const auto bad = runCommand(script + dir.file("a.log") + "@PRM");
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.output.find("a.log: no planner PRM (it has: RRTstar, RRTstar-seeded, RRTConnect)"), std::string::npos) << bad.output;
+  // A run's trace ends with its final cost at its end: the first run improved to 0.80, the best,
+  // after its last sample (0.90), and it counts as within 5 % at its end (2 s), the second not.
+  {
+    std::ofstream log(dir.file("late.log"));
+    log << "Experiment late\n2 seconds per run\n1 planners\ngeometric_RRTstar\n0 common properties\n"
+           "4 properties for each run\nquery INTEGER\ntime REAL\nfinal cost REAL\nbest cost REAL\n2 runs\n"
+           "0; 2.0; 0.80; 0.80;\n0; 2.0; 1.00; 1.00;\n2 progress properties for each run\ntime REAL\nbest cost REAL\n"
+           "2 runs\n0.05,1.20;1.95,0.90;\n0.05,1.10;1.95,1.00;\n.\n";
+  }
+  const auto late = runCommand(script + dir.file("late.log"));
+  ASSERT_EQ(late.exit_code, 0) << late.output;
+  EXPECT_NE(late.output.find("| RRTstar | 1/2 | 2.000 | > 2 (the time limit) |"), std::string::npos) << late.output;
 }
 
 // Every run's path is also simplified, in the same run: RRT's paths are measurably longer than
