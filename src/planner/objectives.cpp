@@ -46,6 +46,8 @@ public:
   static constexpr int kDraws = 10;
   using ob::PathLengthDirectInfSampler::PathLengthDirectInfSampler;
 
+  // OMPL's own, unchanged: declared again because the override below hides it (the using
+  // declaration cannot name it, a private overload shares its name).
   bool sampleUniform(ob::State* state, const ob::Cost& max_cost) override {
     return ob::PathLengthDirectInfSampler::sampleUniform(state, max_cost);
   }
