@@ -3,6 +3,7 @@
 #include "training_data.h"
 
 #include <stdexcept>
+#include <vector>
 
 #include "ompl_ddp/scene/world.h"
 #include "scene_features.h"
@@ -149,12 +150,18 @@ void attachSceneGrids(TrainingData& td, const data::Dataset& ds, const NetworkCo
     throw std::invalid_argument("scene input \"" + std::string(toString(network.scene_input)) + "\" needs a data set of many scenes " +
                                 "(ddp generate --scenes random:N); scene '" + ds.meta.scene_name + "' is one");
   }
-  std::vector<torch::Tensor> grids;
-  for (const auto& s : ds.scenes) {
-    const scene::CollisionWorld world(s);
-    grids.push_back(sceneGridTensor(sceneGrid(world, network, norm)));
+  // Filled one scene at a time: stacking a list of them needed twice their memory (each scene's
+  // grid is about 1 MB, so 10 000 scenes would need 21 GB at the stack).
+  for (std::size_t i = 0; i < ds.scenes.size(); ++i) {
+    const scene::CollisionWorld world(ds.scenes[i]);
+    const torch::Tensor grid = sceneGridTensor(sceneGrid(world, network, norm));
+    if (i == 0) {
+      std::vector<std::int64_t> shape{static_cast<std::int64_t>(ds.scenes.size())};
+      shape.insert(shape.end(), grid.sizes().begin(), grid.sizes().end());
+      td.grids = torch::empty(shape, grid.options());
+    }
+    td.grids[static_cast<std::int64_t>(i)].copy_(grid);
   }
-  td.grids = torch::stack(grids);
   if (network.sceneCodeSize() > 0) td.codes = sceneCode(td.grids, network.scene_distance_scale);
   td.scene_of = torch::from_blob(const_cast<float*>(ds.scene_index.data()), {ds.paths}, torch::kFloat32).to(torch::kLong);
 }

@@ -9,10 +9,12 @@
 #include "../support/tiny_model.h"
 #include "model/network.h"
 #include "model/scene_features.h"
+#include "model/training_data.h"
 #include "ompl_ddp/data/dataset.h"
 #include "ompl_ddp/model/model.h"
 #include "ompl_ddp/model/trainer.h"
 #include "ompl_ddp/scene/random_scenes.h"
+#include "ompl_ddp/scene/world.h"
 #include "ompl_ddp/sampling/sampler.h"
 
 using namespace ompl_ddp;
@@ -107,6 +109,27 @@ TEST(SceneFeatures, AreTheGridsInterpolationAtTheEstimatesPositions) {
 
 // The code of SceneInput::DistanceGlobal: each coarse cell holds the smallest tanh(d / scale) of
 // the grid points in it (adaptive pooling's cells: from floor(o n / m) to ceil((o + 1) n / m)).
+TEST(SceneGrids, EachSceneOfADataSetHasItsOwnGridAtItsIndex) {
+  const std::vector<scene::Scene> scenes = scene::randomScenes(3, 11);
+  const data::Dataset ds = data::generateDataset(scenes, "random:3@11", fewPaths(30, 16));
+  model::NetworkConfig network;
+  network.scene_input = model::SceneInput::Distance;
+  network.scene_resolution = 0.02;
+  const scene::RandomSceneOptions box;
+  const model::Normalizer norm = model::Normalizer::fromWorkspace(box.workspace_min, box.workspace_max);
+  model::TrainingData td;
+  model::attachSceneGrids(td, ds, network, norm);
+  ASSERT_EQ(td.grids.dim(), 5);
+  ASSERT_EQ(td.grids.size(0), 3);
+  for (int i = 0; i < 3; ++i) {
+    const torch::Tensor own = model::sceneGridTensor(model::sceneGrid(scene::CollisionWorld(scenes[i]), network, norm));
+    EXPECT_TRUE(torch::equal(td.grids[i], own)) << "scene " << i;
+  }
+  EXPECT_FALSE(torch::equal(td.grids[0], td.grids[1]));
+  ASSERT_EQ(td.scene_of.size(0), 30);
+  EXPECT_EQ(td.scene_of[4].item<std::int64_t>(), 1);  // path n lies in scene n mod 3
+}
+
 TEST(SceneCode, IsTheNearestObstaclesDistanceInEachCoarseCell) {
   const scene::Scene scn2 = scene::loadScene(sourcePath("config/scenes/scn2.yaml"));
   const scene::CollisionWorld world(scn2);
