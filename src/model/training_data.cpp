@@ -2,7 +2,10 @@
 // normalised, with their rewards; each batch a draw of lines, noise levels and pauses.
 #include "training_data.h"
 
+#include <cstdio>
+#include <fstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "ompl_ddp/scene/world.h"
@@ -145,6 +148,29 @@ TrainingBatch drawBatch(const TrainingData& td, const TrainConfig& c, at::Genera
   return batch;
 }
 
+std::int64_t availableMemoryBytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key, unit;
+  std::int64_t kb = 0;
+  while (in >> key >> kb >> unit) {
+    if (key == "MemAvailable:") return kb * 1024;
+  }
+  return -1;
+}
+
+void checkSceneGridMemory(std::int64_t scenes, std::int64_t bytes_per_scene, std::int64_t available) {
+  if (available < 0) return;
+  const double need = static_cast<double>(scenes) * static_cast<double>(bytes_per_scene);
+  if (need <= 0.8 * static_cast<double>(available)) return;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the scene grids of %lld scenes need %.1f GB (%.2f MB a scene), more than 80 %% of the %.1f GB of memory "
+                "available: train on fewer scenes (ddp generate --scenes random:N) or a coarser --scene-resolution",
+                static_cast<long long>(scenes), need / 1e9, static_cast<double>(bytes_per_scene) / 1e6,
+                static_cast<double>(available) / 1e9);
+  throw std::runtime_error(text);
+}
+
 void attachSceneGrids(TrainingData& td, const data::Dataset& ds, const NetworkConfig& network, const Normalizer& norm) {
   if (ds.scenes.empty()) {
     throw std::invalid_argument("scene input \"" + std::string(toString(network.scene_input)) + "\" needs a data set of many scenes " +
@@ -156,6 +182,8 @@ void attachSceneGrids(TrainingData& td, const data::Dataset& ds, const NetworkCo
     const scene::CollisionWorld world(ds.scenes[i]);
     const torch::Tensor grid = sceneGridTensor(sceneGrid(world, network, norm));
     if (i == 0) {
+      checkSceneGridMemory(static_cast<std::int64_t>(ds.scenes.size()), grid.numel() * static_cast<std::int64_t>(sizeof(float)),
+                           availableMemoryBytes());
       std::vector<std::int64_t> shape{static_cast<std::int64_t>(ds.scenes.size())};
       shape.insert(shape.end(), grid.sizes().begin(), grid.sizes().end());
       td.grids = torch::empty(shape, grid.options());

@@ -50,7 +50,15 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const Traini
 
 /// The grids of a data set's scenes over the normaliser's box, for a network with scene input.
 /// Throws std::invalid_argument when the data set holds no scenes (a set of one scene keeps
-/// only its name: generate it with --scenes).
+/// only its name: generate it with --scenes), and checkSceneGridMemory's error before
+/// allocating grids that would not fit (training holds every scene's grid, about 1 MB each).
+/// Throws std::runtime_error naming the scenes, the gigabytes they need and those `available`
+/// when `scenes` grids of `bytes_per_scene` each exceed 80 % of `available` bytes; a negative
+/// `available` (not known) passes.
+void checkSceneGridMemory(std::int64_t scenes, std::int64_t bytes_per_scene, std::int64_t available);
+/// MemAvailable of /proc/meminfo in bytes, or -1 where it cannot be read.
+std::int64_t availableMemoryBytes();
+
 void attachSceneGrids(TrainingData& td, const data::Dataset& ds, const NetworkConfig& network, const Normalizer& norm);
 
 /// One training batch: the clean paths, their conditions and known states, and the draws of the

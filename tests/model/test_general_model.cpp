@@ -130,6 +130,22 @@ TEST(SceneGrids, EachSceneOfADataSetHasItsOwnGridAtItsIndex) {
   EXPECT_EQ(td.scene_of[4].item<std::int64_t>(), 1);  // path n lies in scene n mod 3
 }
 
+TEST(SceneGrids, MoreScenesThanTheMemoryHoldsAreRefusedWithWhatTheyNeed) {
+  EXPECT_NO_THROW(model::checkSceneGridMemory(2000, 1'000'000, 8'000'000'000));
+  EXPECT_NO_THROW(model::checkSceneGridMemory(20000, 1'000'000, -1));  // not known: no check
+  try {
+    model::checkSceneGridMemory(20000, 1'070'000, 20'000'000'000);
+    FAIL() << "20 000 grids of 1.07 MB fitted in 20 GB";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("20000 scenes need 21.4 GB"), std::string::npos) << what;
+    EXPECT_NE(what.find("1.07 MB a scene"), std::string::npos) << what;
+    EXPECT_NE(what.find("20.0 GB of memory available"), std::string::npos) << what;
+    EXPECT_NE(what.find("--scene-resolution"), std::string::npos) << what;
+  }
+  EXPECT_GT(model::availableMemoryBytes(), 0);  // Linux: /proc/meminfo
+}
+
 TEST(SceneCode, IsTheNearestObstaclesDistanceInEachCoarseCell) {
   const scene::Scene scn2 = scene::loadScene(sourcePath("config/scenes/scn2.yaml"));
   const scene::CollisionWorld world(scn2);
