@@ -176,8 +176,8 @@ void attachSceneGrids(TrainingData& td, const data::Dataset& ds, const NetworkCo
     throw std::invalid_argument("scene input \"" + std::string(toString(network.scene_input)) + "\" needs a data set of many scenes " +
                                 "(ddp generate --scenes random:N); scene '" + ds.meta.scene_name + "' is one");
   }
-  // Filled one scene at a time: stacking a list of them needed twice their memory (each scene's
-  // grid is about 1 MB, so 10 000 scenes would need 21 GB at the stack).
+  // Filled one scene at a time: stacking a list of them needed twice their memory (0.53 MB a
+  // scene's grid: 20 000 scenes were killed at 21 GB when they were stacked).
   for (std::size_t i = 0; i < ds.scenes.size(); ++i) {
     const scene::CollisionWorld world(ds.scenes[i]);
     const torch::Tensor grid = sceneGridTensor(sceneGrid(world, network, norm));
