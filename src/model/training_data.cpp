@@ -150,10 +150,9 @@ TrainingBatch drawBatch(const TrainingData& td, const TrainConfig& c, at::Genera
 
 std::int64_t availableMemoryBytes() {
   std::ifstream in("/proc/meminfo");
-  std::string key, unit;
-  std::int64_t kb = 0;
-  while (in >> key >> kb >> unit) {
-    if (key == "MemAvailable:") return kb * 1024;
+  long long kb = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (std::sscanf(line.c_str(), "MemAvailable: %lld kB", &kb) == 1) return static_cast<std::int64_t>(kb) * 1024;
   }
   return -1;
 }

@@ -48,10 +48,6 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const Traini
                                                                   const torch::Tensor& part_from = {},
                                                                   const torch::Tensor& part_to = {});
 
-/// The grids of a data set's scenes over the normaliser's box, for a network with scene input.
-/// Throws std::invalid_argument when the data set holds no scenes (a set of one scene keeps
-/// only its name: generate it with --scenes), and checkSceneGridMemory's error before
-/// allocating grids that would not fit (training holds every scene's grid, about 1 MB each).
 /// Throws std::runtime_error naming the scenes, the gigabytes they need and those `available`
 /// when `scenes` grids of `bytes_per_scene` each exceed 80 % of `available` bytes; a negative
 /// `available` (not known) passes.
@@ -59,6 +55,11 @@ void checkSceneGridMemory(std::int64_t scenes, std::int64_t bytes_per_scene, std
 /// MemAvailable of /proc/meminfo in bytes, or -1 where it cannot be read.
 std::int64_t availableMemoryBytes();
 
+/// The grids of a data set's scenes over the normaliser's box, for a network with scene input.
+/// Throws std::invalid_argument when the data set holds no scenes (a set of one scene keeps
+/// only its name: generate it with --scenes), and checkSceneGridMemory's error, after the first
+/// scene's grid, when all of them would not fit (training holds every scene's grid, 0.53 MB each
+/// at 1 cm).
 void attachSceneGrids(TrainingData& td, const data::Dataset& ds, const NetworkConfig& network, const Normalizer& norm);
 
 /// One training batch: the clean paths, their conditions and known states, and the draws of the

@@ -107,8 +107,7 @@ TEST(SceneFeatures, AreTheGridsInterpolationAtTheEstimatesPositions) {
   }
 }
 
-// The code of SceneInput::DistanceGlobal: each coarse cell holds the smallest tanh(d / scale) of
-// the grid points in it (adaptive pooling's cells: from floor(o n / m) to ceil((o + 1) n / m)).
+// Training's grids of a data set of many scenes: scene i's own grid at index i, filled in place.
 TEST(SceneGrids, EachSceneOfADataSetHasItsOwnGridAtItsIndex) {
   const std::vector<scene::Scene> scenes = scene::randomScenes(3, 11);
   const data::Dataset ds = data::generateDataset(scenes, "random:3@11", fewPaths(30, 16));
@@ -146,6 +145,8 @@ TEST(SceneGrids, MoreScenesThanTheMemoryHoldsAreRefusedWithWhatTheyNeed) {
   EXPECT_GT(model::availableMemoryBytes(), 0);  // Linux: /proc/meminfo
 }
 
+// The code of SceneInput::DistanceGlobal: each coarse cell holds the smallest tanh(d / scale) of
+// the grid points in it (adaptive pooling's cells: from floor(o n / m) to ceil((o + 1) n / m)).
 TEST(SceneCode, IsTheNearestObstaclesDistanceInEachCoarseCell) {
   const scene::Scene scn2 = scene::loadScene(sourcePath("config/scenes/scn2.yaml"));
   const scene::CollisionWorld world(scn2);

@@ -18,4 +18,5 @@ target_compile_definitions(test_planner PRIVATE OMPL_DDP_SOURCE_DIR="${PROJECT_S
 add_dependencies(test_planner ddp)
 ompl_ddp_warnings(test_planner)
 ompl_ddp_discover_tests(test_planner LABEL planner TIMING DdpPlanner.ATenMillisecondTerminationConditionStopsItOnTime
+                               BITstar.PlansInSE3WithAnObjectiveWhoseSamplerGivesUp
                         PROPERTIES FIXTURES_REQUIRED tiny_models ENVIRONMENT OPENBLAS_NUM_THREADS=1)
