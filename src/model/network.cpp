@@ -71,7 +71,7 @@ TemporalUnetImpl::TemporalUnetImpl(const NetworkConfig& cfg) : config(cfg), dim(
   cond_mlp = register_module("cond_mlp", torch::nn::Sequential(torch::nn::Linear(1, dim), Mish(),
                                                                  torch::nn::Linear(dim, 4 * dim), Mish(),
                                                                  torch::nn::Linear(4 * dim, dim)));
-  std::vector<int> dims{cfg.state_dim + (cfg.mask_channel ? 1 : 0) + cfg.sceneChannels()};
+  std::vector<int> dims{cfg.state_dim + (cfg.mask_channel ? 1 : 0) + cfg.sceneChannels() + cfg.endChannels()};
   for (int m : cfg.dim_mults) dims.push_back(dim * m);
   const std::size_t levels = cfg.dim_mults.size();
   for (std::size_t i = 0; i < levels; ++i) {
@@ -100,13 +100,24 @@ TemporalUnetImpl::TemporalUnetImpl(const NetworkConfig& cfg) : config(cfg), dim(
 }
 
 torch::Tensor networkInput(const NetworkConfig& config, const torch::Tensor& x, const torch::Tensor& mask, const torch::Tensor& scene) {
+  std::vector<torch::Tensor> parts{x};
+  if (config.mask_channel) parts.push_back(mask);
   if (config.sceneChannels() > 0) {
     if (!scene.defined() || scene.size(1) != config.sceneChannels()) {
       throw std::invalid_argument("the network needs " + std::to_string(config.sceneChannels()) + " scene channels");
     }
-    return config.mask_channel ? torch::cat({x, mask, scene}, 1) : torch::cat({x, scene}, 1);
+    parts.push_back(scene);
   }
-  return config.mask_channel ? torch::cat({x, mask}, 1) : x;
+  if (config.end_input) {
+    // The first and last states as they are in x (clean: the sampler pins them, the training
+    // keeps them known) and the progress, the same along the path.
+    const std::int64_t B = x.size(0), L = x.size(2);
+    if (L < 2) throw std::invalid_argument("a network with end input needs paths of at least 2 states, got " + std::to_string(L));
+    parts.push_back(x.narrow(2, 0, 1).expand({B, x.size(1), L}));
+    parts.push_back(x.narrow(2, L - 1, 1).expand({B, x.size(1), L}));
+    parts.push_back(torch::linspace(0.0, 1.0, L, x.options()).view({1, 1, L}).expand({B, 1, L}));
+  }
+  return parts.size() == 1 ? x : torch::cat(parts, 1);
 }
 
 torch::Tensor TemporalUnetImpl::forward(const torch::Tensor& x_in, const torch::Tensor& mask, const torch::Tensor& k,
@@ -183,7 +194,7 @@ EqNetImpl::EqNetImpl(const NetworkConfig& cfg) : config(cfg) {
                                                                    torch::nn::Linear(2 * dim, dim)));
     embed_dim += dim;
   }
-  const int in = cfg.state_dim + (cfg.mask_channel ? 1 : 0) + cfg.sceneChannels();
+  const int in = cfg.state_dim + (cfg.mask_channel ? 1 : 0) + cfg.sceneChannels() + cfg.endChannels();
   for (int i = 0; i <= cfg.blocks; ++i) {
     blocks.push_back(register_module("block" + std::to_string(i), LocalBlock(i == 0 ? in : dim, dim, embed_dim, cfg.kernel)));
   }

@@ -36,7 +36,7 @@ struct DenoiserImpl : torch::nn::Module {
                                 const torch::Tensor& scene_code = {}) = 0;
 };
 
-/// The network's input channels: the states, the mask channel and the scene's.
+/// The network's input channels: the states, the mask channel, the scene's and the ends' (NetworkConfig::end_input).
 torch::Tensor networkInput(const NetworkConfig& config, const torch::Tensor& x, const torch::Tensor& mask, const torch::Tensor& scene);
 using Denoiser = std::shared_ptr<DenoiserImpl>;
 

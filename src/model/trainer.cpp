@@ -131,6 +131,9 @@ void checkOptions(const TrainOptions& o) {
   }
   if (o.train.sparse_margin > 0 && o.reward != scene::RewardType::Sparse) bad("--sparse-margin needs --reward sparse");
   if (o.train.known_ends < 0) bad("--known-ends must be >= 0, got " + std::to_string(o.train.known_ends));
+  if (o.network.end_input && o.train.known_ends < 1) {
+    bad("--end-input needs --known-ends >= 1: the network reads the path's first and last states, which must be known");
+  }
   if (o.checkpoint_every < 1) bad("--checkpoint-every must be >= 1");
   if (o.snapshot_every < 0 || (o.snapshot_every > 0 && o.snapshot_every % o.checkpoint_every != 0)) {
     bad("--snapshot-every must be a multiple of --checkpoint-every (" + std::to_string(o.checkpoint_every) + ")");
@@ -233,14 +236,46 @@ void resumeRun(Run& run, const std::string& state_path, const torch::Device& dev
 }
 
 // The weights of another model of the same network, in the network and its EMA.
+// The weights of `ck` in `module`, a parameter whose shape differs taking the stored one in its
+// leading part and zeros elsewhere: the input convolutions of a network with end input, started
+// from one without, compute what the stored network did until training moves the new weights.
+void loadWidened(const RawCheckpoint& ck, const std::string& path, torch::nn::Module& module, const NetworkConfig& stored) {
+  torch::NoGradGuard no_grad;
+  const auto stored_net = makeDenoiser(stored);
+  loadParameters(ck, path, "weights/", *stored_net);
+  const auto source = stored_net->named_parameters(true);
+  for (auto& item : module.named_parameters(true)) {
+    const torch::Tensor* from = source.find(item.key());
+    torch::Tensor to = item.value();
+    if (from == nullptr) throw std::invalid_argument("--init " + path + ": holds no weights " + item.key());
+    if (from->sizes() == to.sizes()) {
+      to.copy_(*from);
+      continue;
+    }
+    to.zero_();
+    torch::Tensor part = to;
+    for (std::int64_t d = 0; d < to.dim(); ++d) part = part.narrow(d, 0, from->size(d));
+    part.copy_(*from);
+  }
+}
+
 void initialiseFrom(Run& run, const std::string& path, const torch::Device& device) {
   const RawCheckpoint ck = readCheckpoint(path, "model");
-  if (nlohmann::json(ck.info.network) != nlohmann::json(run.info.network) || ck.info.orientation != run.info.orientation) {
+  // A network with end input may start from the same network without it (the distilled model).
+  NetworkConfig without_ends = run.info.network;
+  without_ends.end_input = false;
+  const bool widen = run.info.network.end_input && nlohmann::json(ck.info.network) == nlohmann::json(without_ends);
+  if ((!widen && nlohmann::json(ck.info.network) != nlohmann::json(run.info.network)) || ck.info.orientation != run.info.orientation) {
     throw std::invalid_argument("--init " + path + ": its network (" + nlohmann::json(ck.info.network).dump() +
                                 ") is not the one trained here (" + nlohmann::json(run.info.network).dump() + ")");
   }
-  loadParameters(ck, path, "weights/", *run.net);
-  loadParameters(ck, path, "weights/", *run.ema);
+  if (widen) {
+    loadWidened(ck, path, *run.net, ck.info.network);
+    loadWidened(ck, path, *run.ema, ck.info.network);
+  } else {
+    loadParameters(ck, path, "weights/", *run.net);
+    loadParameters(ck, path, "weights/", *run.ema);
+  }
   placeNetworks(run, device);
 }
 

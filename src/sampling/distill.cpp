@@ -87,6 +87,7 @@ DistillReport distill(const DistillOptions& o) {
   t.steps = o.steps;
   t.resume = o.resume;
   t.network = teacher.network;
+  t.network.end_input = o.end_input;
   t.orientation = teacher.orientation;
   t.train = teacher.train;
   t.train.known_ends = o.teacher_options.start_repeats;

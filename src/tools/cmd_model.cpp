@@ -75,6 +75,8 @@ void addNetworkFlags(CLI::App* cmd, TrainFlags& f) {
   cmd->add_option("--scene-distance-scale", f.t.network.scene_distance_scale,
                   "With --scene-input distance(-global): the feature is tanh(distance / this) (m)")
       ->capture_default_str();
+  cmd->add_flag("--end-input", f.t.network.end_input,
+                "The path's first and last states and each state's progress as input channels (needs --known-ends)");
 }
 
 // The diffusion process and its loss.
@@ -181,6 +183,9 @@ void addDistill(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--train-steps", opt->d.steps, "Training steps of the distilled model")->check(positiveNumber())->capture_default_str();
   cmd->add_option("--checkpoint-every", opt->d.checkpoint_every, "Steps between checkpoints")->check(positiveNumber())
       ->capture_default_str();
+  cmd->add_flag("--end-input", opt->d.end_input,
+                "The student also reads both ends and its progress along the path (NetworkConfig::end_input): one pass "
+                "sees what the harmonizing passes carry");
   cmd->add_flag("--resume", opt->d.resume, "Continue from OUT.train, and from OUT.paths.npz without sampling again");
   cmd->add_flag("--quiet", opt->quiet, "No progress bars");
   opt->flags.add(*cmd, false);

@@ -99,6 +99,39 @@ TEST(Network, EqNetIsShiftEquivariantAwayFromTheEnds) {
   EXPECT_TRUE(torch::allclose(b.narrow(2, r, L - shift - 2 * r), a.narrow(2, shift + r, L - shift - 2 * r), 1e-5, 1e-6));
 }
 
+// With end input every state reads the path's first and last states and its progress: the
+// local Eq-Net's output far from both ends then changes with the goal state, and still not with
+// the states between that lie outside its receptive radius.
+TEST(Network, EndInputShowsBothEndsAndTheProgressToEveryState) {
+  NetworkConfig c = smallConfig(Architecture::EqNet, 3);
+  c.end_input = true;
+  ASSERT_EQ(c.endChannels(), 7);
+  const Denoiser net = makeDenoiser(c);
+  torch::InferenceMode guard;
+  torch::manual_seed(6);
+  const int L = 65, t = 20, radius = c.receptiveRadius();
+  const torch::Tensor x = torch::randn({2, 3, L});
+  const torch::Tensor mask = torch::zeros({2, 1, L});
+  const torch::Tensor in = networkInput(c, x, mask, {});
+  ASSERT_EQ(in.sizes(), (std::vector<std::int64_t>{2, 11, L}));
+  EXPECT_TRUE(torch::equal(in.narrow(1, 4, 3), x.narrow(2, 0, 1).expand({2, 3, L})));
+  EXPECT_TRUE(torch::equal(in.narrow(1, 7, 3), x.narrow(2, L - 1, 1).expand({2, 3, L})));
+  EXPECT_FLOAT_EQ(in[1][10][0].item<float>(), 0.0f);
+  EXPECT_FLOAT_EQ(in[1][10][16].item<float>(), 0.25f);
+  EXPECT_FLOAT_EQ(in[1][10][L - 1].item<float>(), 1.0f);
+
+  const torch::Tensor out = run(*net, x);
+  torch::Tensor goal_moved = x.clone();
+  goal_moved.narrow(2, L - 1, 1).add_(1.0);
+  EXPECT_FALSE(torch::allclose(run(*net, goal_moved).narrow(2, t, 1), out.narrow(2, t, 1), 1e-5, 1e-6));
+  torch::Tensor between_moved = x.clone();
+  between_moved.narrow(2, t + radius + 1, L - 2 - (t + radius + 1)).add_(1.0);
+  EXPECT_TRUE(torch::allclose(run(*net, between_moved).narrow(2, t, 1), out.narrow(2, t, 1), 1e-5, 1e-6));
+  c.end_input = false;
+  const Denoiser local = makeDenoiser(c);
+  EXPECT_TRUE(torch::allclose(run(*local, goal_moved).narrow(2, t, 1), run(*local, x).narrow(2, t, 1), 1e-5, 1e-6));
+}
+
 TEST(Network, TheUnetIsNotLocal) {
   const Denoiser net = makeDenoiser(smallConfig(Architecture::TemporalUnet));
   torch::InferenceMode guard;

@@ -92,6 +92,42 @@ TEST(Trainer, BadOptionsAreRefused) {
   EXPECT_THROW(model::train(o), data::FormatError);
 }
 
+// A network with end input trained from the same network without it (--init, the distilled
+// model): the new input channels start at zero, so before training moves them the student
+// computes what its teacher does. The end input is refused without known ends, which it reads.
+TEST(Trainer, EndInputStartsFromTheNetworkWithoutItAndNeedsKnownEnds) {
+  TempDir dir("train_end_input");
+  const std::string teacher = tinyModels().dir + "/dense.ckpt";
+  auto o = tinyTrainOptions(tinyModels().data, dir.file("student.ckpt"), scene::RewardType::Dense, 1);
+  o.network.end_input = true;
+  try {
+    model::train(o);
+    ADD_FAILURE() << "end input without known ends accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--end-input needs --known-ends >= 1"), std::string::npos) << e.what();
+  }
+  o.train.known_ends = 2;
+  o.init = teacher;
+  o.train.learning_rate = 1e-12;  // one step that leaves the weights where --init put them
+  model::train(o);
+  const auto t = model::DiffusionModel::load(teacher);
+  const auto s = model::DiffusionModel::load(dir.file("student.ckpt"));
+  ASSERT_TRUE(s->info().network.end_input);
+  ASSERT_FALSE(t->info().network.end_input);
+  torch::InferenceMode guard;
+  torch::manual_seed(8);
+  const torch::Tensor x = torch::randn({2, 7, 17});
+  const auto forward = [&](const model::DiffusionModel& m) {
+    return m.impl().net->forward(x, torch::zeros({2, 1, 17}), torch::full({2}, 10, torch::kLong), torch::full({2, 1}, -0.3),
+                                 torch::ones({2, 1}), {});
+  };
+  EXPECT_TRUE(torch::allclose(forward(*s), forward(*t), 1e-4, 1e-5));
+
+  o.out = dir.file("other.ckpt");  // another network than the teacher's, beyond the end input, is refused
+  o.network.base_dim = 8;
+  EXPECT_THROW(model::train(o), std::invalid_argument);
+}
+
 // The sparse margin relabels every state closer than the margin to an obstacle as a collision
 // (read from the dense reward, -exp(-a d)); states in collision stay -1, the others 0.
 TEST(TrainingData, SparseMarginLabelsNearStatesAsCollisions) {

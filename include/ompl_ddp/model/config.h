@@ -95,6 +95,16 @@ struct NetworkConfig {
   double scene_resolution{0.01};
   double scene_distance_scale{0.03};
 
+  /// The path's first and last states and each state's progress along the path (index / (L - 1))
+  /// as 2 state_dim + 1 more input channels, the same at every state: every state sees both ends
+  /// in one pass, which the local Eq-Net cannot (its receptive field is 41 of 129 states) and the
+  /// sampler's harmonizing passes otherwise carry along the path. The ends must be known (clean)
+  /// in every pass: the sampler pins them, the training needs TrainConfig::known_ends > 0. For the
+  /// distilled model (sampling/distill.h).
+  bool end_input{false};
+
+  /// The input channels of the ends and the progress: 2 state_dim + 1 with end_input, else 0.
+  int endChannels() const { return end_input ? 2 * state_dim + 1 : 0; }
   /// The input channels of the scene: 5 for SceneInput::Distance and DistanceGlobal, else 0.
   int sceneChannels() const { return scene_input == SceneInput::None ? 0 : 5; }
   /// The length of the scene code: kSceneCodeCells' product for SceneInput::DistanceGlobal, else 0.

@@ -32,7 +32,7 @@ void to_json(nlohmann::json& j, SceneInput value);
 void from_json(const nlohmann::json& j, SceneInput& value);
 
 OMPL_DDP_JSON_FIELDS(NetworkConfig, architecture, state_dim, base_dim, dim_mults, blocks, kernel, groups, mask_channel, scene_input,
-                     scene_resolution, scene_distance_scale)
+                     scene_resolution, scene_distance_scale, end_input)
 OMPL_DDP_JSON_FIELDS(TrainConfig, diffusion_steps, batch, learning_rate, cosine_lr, ema_decay, cond_dropout, prediction,
                      loss_weighting, min_snr_gamma, inpaint_prob, max_inpaint, pause_both, max_free_pause,
                      max_free_pause_start, part_prob, min_part, sparse_margin, known_ends, seed)

@@ -26,6 +26,9 @@ struct DistillOptions {
   SamplerOptions teacher_options;  ///< the teacher's sampler: the defaults, strategy cfg-dense
   std::int64_t steps{10000};       ///< the student's training steps
   std::int64_t checkpoint_every{2000};
+  /// The student reads both ends and its progress as input (model::NetworkConfig::end_input),
+  /// its input convolution widened from the teacher's with zeros for the new channels.
+  bool end_input{false};
   bool resume{false};
   bool progress{true};
   std::string command;  ///< recorded in the student checkpoint
