@@ -1,7 +1,9 @@
 #include "ompl_ddp/sampling/distill.h"
 
 #include <chrono>
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include "ompl_ddp/data/dataset.h"
@@ -30,7 +32,8 @@ std::vector<scene::Query> teacherQueries(const scene::CollisionWorld& world, int
   return queries;
 }
 
-// The teacher's valid paths over the queries (every valid one of each batch, not only the best).
+// The teacher's valid paths over the queries: of each batch, those within keep_within of its
+// shortest valid one (every valid one by default, not only the best).
 std::vector<geometry::Path> teacherPaths(const DistillOptions& o, const scene::Scene& scene, double& seconds) {
   const auto world = std::make_shared<const scene::CollisionWorld>(scene);
   ModelSet teacher;
@@ -45,8 +48,12 @@ std::vector<geometry::Path> teacherPaths(const DistillOptions& o, const scene::S
   for (std::size_t i = 0; i < queries.size(); ++i) {
     so.seed = o.query_seed * 100000 + i;
     const SampleResult r = sampler.sample(queries[i].start, queries[i].goal, so);
+    double shortest = std::numeric_limits<double>::infinity();
+    for (const PathMetrics& m : r.metrics) {
+      if (m.valid) shortest = std::min(shortest, m.length);
+    }
     for (std::size_t b = 0; b < r.paths.size(); ++b) {
-      if (r.metrics[b].valid) paths.push_back(r.paths[b]);
+      if (r.metrics[b].valid && r.metrics[b].length <= (1.0 + o.keep_within) * shortest) paths.push_back(r.paths[b]);
     }
     bar.update(static_cast<std::int64_t>(i + 1), std::to_string(paths.size()) + " paths");
   }
@@ -58,6 +65,7 @@ std::vector<geometry::Path> teacherPaths(const DistillOptions& o, const scene::S
 }  // namespace
 
 DistillReport distill(const DistillOptions& o) {
+  if (!(o.keep_within >= 0)) throw std::invalid_argument("distill: --keep-within must be >= 0");
   if (o.queries < 2) throw std::invalid_argument("distill: --queries must be >= 2, got " + std::to_string(o.queries));
   if (o.teacher_options.strategy != Strategy::CfgDense) throw std::invalid_argument("distill: the teacher samples with cfg-dense");
   if (o.teacher_options.start_repeats != o.teacher_options.goal_repeats) {

@@ -472,11 +472,6 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
   validate(o);
   const auto t_start = std::chrono::steady_clock::now();
   const model::DiffusionModel& m = models_.forStrategy(o.strategy, o.distilled);
-  if (m.info().network.end_input && (o.start_repeats < 1 || o.goal_repeats < 1)) {
-    throw std::invalid_argument(m.path() + " reads the path's pinned first and last states (end input): start_repeats and "
-                                "goal_repeats must be >= 1, got " + std::to_string(o.start_repeats) + " and " +
-                                std::to_string(o.goal_repeats));
-  }
   const auto [start, goal] = onOneHemisphere(start_in, goal_in);
   torch::InferenceMode inference;
   ReverseRun run(o, m, *world_, sceneGrid(m), start, goal);

@@ -183,6 +183,9 @@ void addDistill(CLI::App& app, const std::string& command_line) {
   cmd->add_option("--train-steps", opt->d.steps, "Training steps of the distilled model")->check(positiveNumber())->capture_default_str();
   cmd->add_option("--checkpoint-every", opt->d.checkpoint_every, "Steps between checkpoints")->check(positiveNumber())
       ->capture_default_str();
+  cmd->add_option("--keep-within", opt->d.keep_within,
+                  "Keep of each teacher batch the valid paths within this fraction of its shortest valid one (default: every "
+                  "valid path)");
   cmd->add_flag("--end-input", opt->d.end_input,
                 "The student also reads both ends and its progress along the path (NetworkConfig::end_input): one pass "
                 "sees what the harmonizing passes carry");

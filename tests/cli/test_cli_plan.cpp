@@ -360,7 +360,8 @@ TEST(TrainModelsScript, RefusesBadInputByName) {
 
 // ddp distill end to end with the tiny dense model as the teacher: its valid paths kept beside the
 // student, the student trained from the teacher's weights with the pinned ends known, a second
-// run keeps the paths, and the student plans through --distilled from a directory that holds it.
+// run keeps the paths, and the student plans through --distilled from a directory that holds it;
+// then a student with end input, of the shortest path of each batch.
 TEST(CliDistill, TheStudentLearnsTheTeachersPathsAndPlansAsFastCkpt) {
   TempDir dir("cli_distill");
   const std::string scene = sourcePath("config/scenes/scn1.yaml");
@@ -392,6 +393,28 @@ TEST(CliDistill, TheStudentLearnsTheTeachersPathsAndPlansAsFastCkpt) {
   r = runCommand(ddp("plan --scene " + scene + " --models " + models + " --query across --horizon 32 --samples 3 --steps 4 --distilled --json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(nlohmann::json::parse(r.output)["path"].size(), 33u);
+
+  // The student with end input, from each batch only its shortest valid path (--keep-within 0):
+  // at most one path a query (the sampler always pins both ends, which it reads).
+  const std::string ends = dir.file("ends.ckpt");
+  r = runCommand(ddp("distill --quiet --scene " + scene + " --teacher " + tinyModels().dir + "/dense.ckpt --out " + ends +
+                     " --queries 4 --train-steps 2 --checkpoint-every 2 --horizon 32 --samples 3 --steps 4 --harmonize 0"
+                     " --end-input --keep-within 0"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const int kept = std::stoi(r.output.substr(r.output.find(": ") + 2));
+  EXPECT_GE(kept, 1) << r.output;
+  EXPECT_LE(kept, 4) << r.output;
+  r = runCommand(ddp("info " + ends));
+  EXPECT_NE(r.output.find("end_input true"), std::string::npos) << r.output;
+  std::filesystem::copy_file(ends, models + "/fast.ckpt", std::filesystem::copy_options::overwrite_existing);
+  const std::string plan_ends = "plan --scene " + scene + " --models " + models + " --query across --horizon 32 --samples 3 --steps 4 --distilled --json";
+  r = runCommand(ddp(plan_ends));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["path"].size(), 33u);
+  r = runCommand(ddp("distill --quiet --scene " + scene + " --teacher " + tinyModels().dir + "/dense.ckpt --out " + dir.file("x.ckpt") +
+                     " --keep-within -1"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("--keep-within must be >= 0"), std::string::npos) << r.output;
 
   r = runCommand(ddp("distill --quiet --scene " + scene + " --teacher " + tinyModels().dir + "/dense.ckpt --out " + dir.file("x.ckpt") +
                      " --queries 1"));

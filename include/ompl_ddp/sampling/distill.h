@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "ompl_ddp/model/trainer.h"
@@ -29,6 +30,10 @@ struct DistillOptions {
   /// The student reads both ends and its progress as input (model::NetworkConfig::end_input),
   /// its input convolution widened from the teacher's with zeros for the new channels.
   bool end_input{false};
+  /// Of each teacher batch, the valid paths no longer than (1 + keep_within) times its shortest
+  /// valid one: the student learns the paths the best of n would choose instead of every valid
+  /// sample (infinity: every valid path).
+  double keep_within{std::numeric_limits<double>::infinity()};
   bool resume{false};
   bool progress{true};
   std::string command;  ///< recorded in the student checkpoint
