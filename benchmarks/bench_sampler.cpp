@@ -2,12 +2,13 @@
 // guidance on, for each strategy, with the default (strided) step count and with the full
 // 200-step DDPM; cfg-dense also without the particle resampling (steer:0), the paper's sampler,
 // with guidance only above the switch (late_w:1) and without guidance at fewer steps (the
-// preset fast); cfg-dense's cost against the horizon (32-256) and the samples (1-32). Each
-// query reports its network passes, the paths through the network, the FLOPs of those passes
-// (model::DiffusionModel::flopsPerPath) and the GFLOP/s they ran at in the network's own time; peak/ measures this
-// machine's float32 matrix product and the Eq-Net's convolution through libtorch, the ceiling
-// those GFLOP/s are a fraction of (docs/SPEED.md); encoding/ the general model's scene
-// encoding of a validity checker (docs/GENERAL.md).
+// preset fast), and the distilled model where the directory holds fast.ckpt; cfg-dense's cost
+// against the horizon (32-256) and the samples (1-32). Each query reports its network passes,
+// the paths through the network, the FLOPs of those passes (model::DiffusionModel::flopsPerPath)
+// and the GFLOP/s they ran at in the network's own time; peak/ measures this machine's float32
+// matrix product and the Eq-Net's convolution through libtorch, the ceiling those GFLOP/s are a
+// fraction of (docs/SPEED.md); encoding/ the general model's scene encoding of a validity
+// checker (docs/GENERAL.md).
 // Run: build/benchmarks/bench_sampler [--benchmark_repetitions=5] [--benchmark_filter=query/]
 // Environment: OMPL_DDP_MODELS (default models/scn1), OMPL_DDP_SCENE (default config/scenes/scn1.yaml).
 #include <benchmark/benchmark.h>
@@ -54,6 +55,7 @@ struct Query {
   int horizon{128};
   int samples{5};
   const char* preset{"default"};
+  bool distilled{false};  // the model directory's fast.ckpt, w = 1, no harmonizing
 };
 
 void planQuery(benchmark::State& state, Query q) {
@@ -66,6 +68,11 @@ void planQuery(benchmark::State& state, Query q) {
   if (q.steps > 0) o.steps = q.steps;
   if (q.steer >= 0) o.steer = q.steer;
   if (q.late_w >= 0) o.late_guidance_scale = q.late_w;
+  if (q.distilled) {
+    o.distilled = true;
+    o.guidance_scale = o.late_guidance_scale = 1.0;
+    o.harmonize = 0;
+  }
   std::uint64_t seed = 0;
   int valid = 0, total = 0;
   double passes = 0, paths = 0, seconds = 0;
@@ -80,7 +87,7 @@ void planQuery(benchmark::State& state, Query q) {
     benchmark::DoNotOptimize(r.best);
   }
   const double n = std::max(1, total);
-  const double flops = paths / n * s.sampler->models().forStrategy(o.strategy).flopsPerPath(o.horizon + 1);
+  const double flops = paths / n * s.sampler->models().forStrategy(o.strategy, o.distilled).flopsPerPath(o.horizon + 1);
   state.counters["valid"] = valid / n;
   state.counters["steps"] = std::min(o.steps, 200);
   state.counters["passes"] = passes / n;
@@ -165,6 +172,15 @@ int main(int argc, char** argv) {
     q.strategy = strategy;
     q.preset = "fast";
     add(std::string("query/") + sampling::toString(strategy) + "/fast", q);
+  }
+  if (setup().sampler->models().fast) {
+    // The distilled model with end input (ddp distill --end-input), one pass of n a step.
+    for (int k : {4, 8}) {
+      Query q;
+      q.steps = k;
+      q.distilled = true;
+      add("query/cfg-dense/distilled/steps:" + std::to_string(k), q);
+    }
   }
   add("query/cfg-dense+cg/steps:200", Query{sampling::Strategy::CfgDenseCg, 200}, 5);
   for (int h : {32, 64, 128, 256}) {
