@@ -3,8 +3,10 @@
 // passes, guidance in two parts, particle resampling) plans random queries; its valid paths,
 // labelled by the scene, become the data of a student that starts from the teacher's weights
 // and learns those paths with both ends known as the sampler pins them. Measured on scn1, the
-// student was no better than its teacher at the same passes (models/README.md, "Fast
-// queries"): no shipped model is distilled.
+// student was no better than its teacher at the same passes; with end input and only the
+// short paths of each batch (end_input, keep_within) 4 passes of n paths without harmonizing
+// match or pass the teacher's 45 of 2n except for 0.1-0.3 cm larger jumps into the pinned
+// states (models/README.md, "Fast queries"). No shipped model is distilled yet.
 #pragma once
 
 #include <cstdint>
