@@ -235,7 +235,6 @@ void resumeRun(Run& run, const std::string& state_path, const torch::Device& dev
   run.gen.set_state(loadTensor(ck, state_path, "rng_state", {static_cast<std::int64_t>(run.gen.get_state().numel())}));
 }
 
-// The weights of another model of the same network, in the network and its EMA.
 // The weights of `ck` in `module`, a parameter whose shape differs taking the stored one in its
 // leading part and zeros elsewhere: the input convolutions of a network with end input, started
 // from one without, compute what the stored network did until training moves the new weights.
@@ -259,6 +258,7 @@ void loadWidened(const RawCheckpoint& ck, const std::string& path, torch::nn::Mo
   }
 }
 
+// The weights of another model of the same network, in the network and its EMA.
 void initialiseFrom(Run& run, const std::string& path, const torch::Device& device) {
   const RawCheckpoint ck = readCheckpoint(path, "model");
   // A network with end input may start from the same network without it (the distilled model).
