@@ -32,7 +32,7 @@ planner_configs:
     start_noise: 1                      # fraction of the chain run: 1 from pure noise, s < 1 from the straight segment noised to step s (K - 1) (SDEdit)
     harmonize: 3                        # extra noise-and-denoise passes of each step (RePaint's resampling)
     steer: 200                          # particle resampling after each step but the last two, by exp(-steer x the colliding fraction of each predicted path); 0 = off
-    distilled: 0                        # the dense model's strategies sample from the distilled model fast.ckpt of the model directory (ddp distill; tried, not shipped)
+    distilled: 0                        # the dense model's strategies sample from the distilled model fast.ckpt of the model directory (ddp distill; the preset distilled)
     seed: 0                             # random seed (DdpPlanner: drawn from ompl::RNG; its batch b uses seed + b)
   DDPSparse:
     type: ompl_ddp::planner::DdpPlanner

@@ -44,7 +44,7 @@ const std::vector<SamplerParameter> kParameters{
     {"steer", &Options::steer, 0.0, 1.0, 1e6,
      "particle resampling after each step but the last two, by exp(-steer x the colliding fraction of each predicted path); 0 = off"},
     {"distilled", &Options::distilled, 0, 0, 0,
-     "the dense model's strategies sample from the distilled model fast.ckpt of the model directory (ddp distill; tried, not shipped)"},
+     "the dense model's strategies sample from the distilled model fast.ckpt of the model directory (ddp distill; the preset distilled)"},
     {"seed", &Options::seed, 0, 0, 0, "random seed (DdpPlanner: drawn from ompl::RNG; its batch b uses seed + b)"},
 };
 
@@ -80,6 +80,13 @@ SamplerOptions fastOptions() {
   return o;
 }
 
+SamplerOptions distilledOptions() {
+  SamplerOptions o = fastOptions();
+  o.distilled = true;  // the student with end input (ddp distill --end-input)
+  o.steps = 4;
+  return o;
+}
+
 const std::vector<SamplerPreset> kPresets{
     {"default", "the sampler's defaults: ddp plan, ddp eval, ddp bench, DdpPlanner", SamplerOptions{}},
     {"paper", "the paper's open-loop studies (ddp report): w = 1.2 throughout, every sample denoised on its own", paperOptions()},
@@ -88,6 +95,10 @@ const std::vector<SamplerPreset> kPresets{
      generalOptions()},
     {"fast", "fewer passes: no guidance (w = 1, one pass a step), 6 steps with 1 harmonizing pass; about 7x faster, less valid in wall",
      fastOptions()},
+    {"distilled",
+     "the distilled model fast.ckpt (ddp distill --end-input) for the dense model's strategies: w = 1, 4 steps with 1 harmonizing "
+     "pass (7 passes of n); as valid and as short as the default in scn1, scn2 and wall, 0.1-0.2 cm larger goal jumps",
+     distilledOptions()},
 };
 
 }  // namespace

@@ -250,19 +250,20 @@ TEST(CliSelect, ValidatesEverySnapshotAndCopiesTheChosenOne) {
 }
 
 // scripts/train_models.sh with tiny settings: a data set, both models, every snapshot validated,
-// the chosen one copied out; run again, it resumes instead of training anew.
+// the chosen one copied out, the distilled model of the chosen dense one; run again, it resumes
+// instead of training anew and keeps the distilled model of the same teacher.
 TEST(TrainModelsScript, MakesBothModelsOfASceneChosenByValidationAndResumes) {
   TempDir dir("train_models");
   const std::string out = dir.file("out");
-  const std::string command = "STEPS=10 SPARSE_STEPS=8 PATHS=300 VALIDATION=2 DDP=" + std::string(DDP_EXE) + " bash " +
+  const std::string command = "STEPS=200 SPARSE_STEPS=8 PATHS=300 VALIDATION=2 DISTILL_QUERIES=4 DISTILL_STEPS=2 DDP=" + std::string(DDP_EXE) + " bash " +
                               sourcePath("scripts/train_models.sh") + " " + sourcePath("config/scenes/scn1.yaml") + " " + out;
   auto r = runCommand(command);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("validation of the snapshots (2 queries each)"), std::string::npos) << r.output;
-  for (const char* snapshot : {"dense.ckpt.step000002: ", "dense.ckpt.step000010: ", "sparse.ckpt.step000002: ", "sparse.ckpt.step000008: "}) {
+  for (const char* snapshot : {"dense.ckpt.step000040: ", "dense.ckpt.step000200: ", "sparse.ckpt.step000002: ", "sparse.ckpt.step000008: "}) {
     EXPECT_NE(r.output.find(snapshot), std::string::npos) << snapshot << "\n" << r.output;
   }
-  EXPECT_EQ(r.output.find("dense.ckpt.step000012"), std::string::npos) << "five dense snapshots, the last at STEPS";
+  EXPECT_EQ(r.output.find("dense.ckpt.step000240"), std::string::npos) << "five dense snapshots, the last at STEPS";
   for (const std::string reward : {"dense", "sparse"}) {
     // The chosen snapshot, byte for byte.
     const std::string chosen = "chosen: " + reward + ".ckpt.";
@@ -282,14 +283,23 @@ TEST(TrainModelsScript, MakesBothModelsOfASceneChosenByValidationAndResumes) {
               std::string::npos)
         << info.output;
   }
+  // The distilled model: a student with end input of the chosen dense model's paths.
+  EXPECT_NE(r.output.find("of 4 teacher queries sampled in"), std::string::npos) << r.output;
+  const auto fast = runCommand(ddp("info " + out + "/fast.ckpt"));
+  ASSERT_EQ(fast.exit_code, 0) << fast.output;
+  EXPECT_NE(fast.output.find("end_input true"), std::string::npos) << fast.output;
+  EXPECT_NE(fast.output.find("known_ends 5"), std::string::npos) << fast.output;
+  EXPECT_NE(fast.output.find("--keep-within 0.03"), std::string::npos) << fast.output;
+
   r = runCommand(command);
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("kept: " + out + "/fast.ckpt (of the same teacher)"), std::string::npos) << r.output;
   std::ifstream log(out + "/work/dense.log");
   const std::string text((std::istreambuf_iterator<char>(log)), {});
-  EXPECT_NE(text.find("steps 10 -> 10"), std::string::npos) << text;
+  EXPECT_NE(text.find("steps 200 -> 200"), std::string::npos) << text;
   // The validation results were kept: the rerun planned nothing.
-  for (const char* reward : {"dense", "sparse"}) {
-    const std::string line = std::string(reward) + ".ckpt.step000002: ";
+  for (const char* snapshot : {"dense.ckpt.step000040", "sparse.ckpt.step000002"}) {
+    const std::string line = std::string(snapshot) + ": ";
     const auto at = r.output.find(line);
     ASSERT_NE(at, std::string::npos) << r.output;
     EXPECT_NE(r.output.substr(at, r.output.find('\n', at) - at).find("(kept result)"), std::string::npos) << r.output;
@@ -302,7 +312,7 @@ TEST(TrainModelsScript, MakesBothModelsOfASceneChosenByValidationAndResumes) {
 TEST(TrainModelsScript, ChoosesTheSmallestGapsWithinTwoPercentOfTheMostValid) {
   TempDir dir("train_models_choice");
   const std::string out = dir.file("out");
-  const std::string script = "STEPS=10 SPARSE_STEPS=8 PATHS=300 DDP=" + std::string(DDP_EXE) + " bash " +
+  const std::string script = "STEPS=10 SPARSE_STEPS=8 PATHS=300 DISTILL_QUERIES=0 DDP=" + std::string(DDP_EXE) + " bash " +
                              sourcePath("scripts/train_models.sh") + " " + sourcePath("config/scenes/scn1.yaml") + " " + out;
   ASSERT_EQ(runCommand("VALIDATION=1 " + script).exit_code, 0);
   const std::map<std::string, std::pair<int, double>> results = {
@@ -343,6 +353,8 @@ TEST(TrainModelsScript, ChoosesTheSmallestGapsWithinTwoPercentOfTheMostValid) {
   const auto again = runCommand("VALIDATION=1 " + script);
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(again.output.find("(kept result)"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("== no distilled model (DISTILL_QUERIES=0)"), std::string::npos) << again.output;
+  EXPECT_FALSE(std::filesystem::exists(out + "/fast.ckpt"));
 }
 
 TEST(TrainModelsScript, RefusesBadInputByName) {
@@ -350,6 +362,12 @@ TEST(TrainModelsScript, RefusesBadInputByName) {
   auto r = runCommand("DDP=" + std::string(DDP_EXE) + " VALIDATION=0 " + script + sourcePath("config/scenes/scn1.yaml") + " /tmp/x");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("VALIDATION=0: expected a number of queries >= 1"), std::string::npos) << r.output;
+  r = runCommand("DDP=" + std::string(DDP_EXE) + " DISTILL_QUERIES=1 " + script + sourcePath("config/scenes/scn1.yaml") + " /tmp/x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("DISTILL_QUERIES=1: expected 0 (none) or a number of queries >= 2"), std::string::npos) << r.output;
+  r = runCommand("DDP=" + std::string(DDP_EXE) + " DISTILL_STEPS=many " + script + sourcePath("config/scenes/scn1.yaml") + " /tmp/x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("DISTILL_STEPS=many: expected a number of steps >= 1"), std::string::npos) << r.output;
   r = runCommand("DDP=" + std::string(DDP_EXE) + " " + script + "/nonexistent/scene.yaml /tmp/x");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("/nonexistent/scene.yaml: no such scene file"), std::string::npos) << r.output;
@@ -411,6 +429,11 @@ TEST(CliDistill, TheStudentLearnsTheTeachersPathsAndPlansAsFastCkpt) {
   r = runCommand(ddp(plan_ends));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(nlohmann::json::parse(r.output)["path"].size(), 33u);
+  // The preset distilled: 4 steps with 1 harmonizing pass each but the last, n paths a pass.
+  r = runCommand(ddp("plan --scene " + scene + " --models " + models + " --query across --preset distilled --horizon 32 --samples 3 --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["profile"]["network_passes"], 7);
+  EXPECT_EQ(nlohmann::json::parse(r.output)["profile"]["network_paths"], 21);
   r = runCommand(ddp("distill --quiet --scene " + scene + " --teacher " + tinyModels().dir + "/dense.ckpt --out " + dir.file("x.ckpt") +
                      " --keep-within -1"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
@@ -427,8 +450,8 @@ TEST(CliDistill, TheStudentLearnsTheTeachersPathsAndPlansAsFastCkpt) {
 }
 
 // The presets beside the option table: each is the defaults with its named changes, --preset
-// starts a command from one (the fast one runs 11 passes of n paths: w = 1 is one pass), and an
-// unknown name is refused with the known ones listed.
+// starts a command from one (the fast one runs 11 passes of n paths: w = 1 is one pass; the
+// distilled one needs fast.ckpt), and an unknown name is refused with the known ones listed.
 TEST(Presets, EachChangesOnlyItsOptionsAndFastRunsElevenSinglePasses) {
   namespace s = ompl_ddp::sampling;
   const s::SamplerOptions d;
@@ -456,5 +479,15 @@ TEST(Presets, EachChangesOnlyItsOptionsAndFastRunsElevenSinglePasses) {
   r = runCommand(ddp("plan --scene " + sourcePath("config/scenes/scn1.yaml") + " --models " + tinyModels().dir +
                      " --query across --preset quick"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("known: default, paper, loop, general, fast"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("known: default, paper, loop, general, fast, distilled"), std::string::npos) << r.output;
+  const s::SamplerOptions& distilled = s::samplerPreset("distilled").options;
+  EXPECT_TRUE(distilled.distilled);
+  EXPECT_EQ(distilled.steps, 4);
+  EXPECT_EQ(distilled.harmonize, 1);
+  EXPECT_EQ(distilled.guidance_scale, 1.0);
+  EXPECT_EQ(distilled.late_guidance_scale, 1.0);
+  r = runCommand(ddp("plan --scene " + sourcePath("config/scenes/scn1.yaml") + " --models " + tinyModels().dir +
+                     " --query across --preset distilled --horizon 32 --samples 3"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("with distilled needs fast.ckpt"), std::string::npos) << r.output;
 }
