@@ -2,7 +2,7 @@
 // guidance on, for each strategy, with the default (strided) step count and with the full
 // 200-step DDPM; cfg-dense also without the particle resampling (steer:0), the paper's sampler,
 // with guidance only above the switch (late_w:1) and without guidance at fewer steps (the
-// preset fast), and the distilled model where the directory holds fast.ckpt; cfg-dense's cost
+// preset fast), with the preset distilled where the directory holds fast.ckpt; cfg-dense's cost
 // against the horizon (32-256) and the samples (1-32). Each query reports its network passes,
 // the paths through the network, the FLOPs of those passes (model::DiffusionModel::flopsPerPath)
 // and the GFLOP/s they ran at in the network's own time; peak/ measures this machine's float32
@@ -55,7 +55,7 @@ struct Query {
   int horizon{128};
   int samples{5};
   const char* preset{"default"};
-  bool distilled{false};  // the model directory's fast.ckpt, w = 1, no harmonizing
+  int harmonize{-1};     // < 0: the options' own
 };
 
 void planQuery(benchmark::State& state, Query q) {
@@ -68,11 +68,7 @@ void planQuery(benchmark::State& state, Query q) {
   if (q.steps > 0) o.steps = q.steps;
   if (q.steer >= 0) o.steer = q.steer;
   if (q.late_w >= 0) o.late_guidance_scale = q.late_w;
-  if (q.distilled) {
-    o.distilled = true;
-    o.guidance_scale = o.late_guidance_scale = 1.0;
-    o.harmonize = 0;
-  }
+  if (q.harmonize >= 0) o.harmonize = q.harmonize;
   std::uint64_t seed = 0;
   int valid = 0, total = 0;
   double passes = 0, paths = 0, seconds = 0;
@@ -174,13 +170,18 @@ int main(int argc, char** argv) {
     add(std::string("query/") + sampling::toString(strategy) + "/fast", q);
   }
   if (setup().sampler->models().fast) {
-    // The distilled model with end input (ddp distill --end-input), one pass of n a step.
-    for (int k : {4, 8}) {
+    // The preset distilled: the dense strategies from fast.ckpt (ddp distill --end-input), 4
+    // steps with 1 harmonizing pass at w = 1; and without the harmonizing pass.
+    for (auto strategy : sampling::allStrategies()) {
       Query q;
-      q.steps = k;
-      q.distilled = true;
-      add("query/cfg-dense/distilled/steps:" + std::to_string(k), q);
+      q.strategy = strategy;
+      q.preset = "distilled";
+      add(std::string("query/") + sampling::toString(strategy) + "/distilled", q);
     }
+    Query q;
+    q.preset = "distilled";
+    q.harmonize = 0;
+    add("query/cfg-dense/distilled/harmonize:0", q);
   }
   add("query/cfg-dense+cg/steps:200", Query{sampling::Strategy::CfgDenseCg, 200}, 5);
   for (int h : {32, 64, 128, 256}) {
