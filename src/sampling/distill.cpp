@@ -1,7 +1,7 @@
 #include "ompl_ddp/sampling/distill.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>

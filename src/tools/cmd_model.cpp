@@ -172,7 +172,7 @@ void addDistill(CLI::App& app, const std::string& command_line) {
     SamplerFlags flags;
   };
   auto opt = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("distill", "Train a dense model of a scene on its dense model's sampled paths (tried for fast queries, not shipped: models/README.md)");
+  auto* cmd = app.add_subcommand("distill", "Train a dense model of a scene on its dense model's sampled paths (with --end-input --keep-within 0.03: the shipped fast.ckpt, models/README.md)");
   cmd->add_option("--scene", opt->d.scene_file, "Scene file (YAML)")->required();
   cmd->add_option("--teacher", opt->d.teacher, "The scene's dense model (dense.ckpt)")->required();
   cmd->add_option("--out", opt->d.out, "The distilled model to write (fast.ckpt beside dense.ckpt); its paths go to OUT.paths.npz")

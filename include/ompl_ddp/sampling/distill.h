@@ -6,7 +6,8 @@
 // student was no better than its teacher at the same passes; with end input and only the
 // short paths of each batch (end_input, keep_within) 4 passes of n paths without harmonizing
 // match or pass the teacher's 45 of 2n except for 0.1-0.3 cm larger jumps into the pinned
-// states (models/README.md, "Fast queries"). No shipped model is distilled yet.
+// states (models/README.md, "Fast queries"). The shipped models/SCN/fast.ckpt are such
+// students (scripts/train_models.sh makes them); the preset distilled samples them.
 #pragma once
 
 #include <cstdint>
