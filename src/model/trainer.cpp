@@ -131,6 +131,9 @@ void checkOptions(const TrainOptions& o) {
   }
   if (o.train.sparse_margin > 0 && o.reward != scene::RewardType::Sparse) bad("--sparse-margin needs --reward sparse");
   if (o.train.known_ends < 0) bad("--known-ends must be >= 0, got " + std::to_string(o.train.known_ends));
+  if (!(o.train.end_weight >= 0) || o.train.end_weight > 100) {
+    bad("--end-weight must be in [0, 100], got " + util::format("%g", o.train.end_weight));
+  }
   if (o.network.end_input && o.train.known_ends < 1) {
     bad("--end-input needs --known-ends >= 1: the network reads the path's first and last states, which must be known");
   }
@@ -346,7 +349,8 @@ torch::Tensor batchSceneFeatures(Run& run, const TrainingData& td, const Trainin
 }
 
 // The batch noised to its levels (the forward process; known states stay clean), the network's
-// prediction and its weighted squared error over the free states.
+// prediction and its weighted squared error over the free states (a weighted mean, the states
+// weighted by stateWeights).
 torch::Tensor diffusionLoss(Run& run, const TrainingData& td, const TrainingBatch& b, const NoiseLevels& levels,
                             const torch::Device& device) {
   const std::int64_t B = b.x0.size(0);
@@ -359,10 +363,10 @@ torch::Tensor diffusionLoss(Run& run, const TrainingData& td, const TrainingBatc
   const torch::Tensor scene = td.grids.defined() ? batchSceneFeatures(run, td, b, xk, mask, a, s, device).to(device) : torch::Tensor();
   const torch::Tensor out = run.net->forward(xk.to(device), mask.to(device), b.level.to(device), b.condition.to(device),
                                              b.keep_condition.to(device), scene, batchSceneCode(td, b, device));
-  const torch::Tensor free = 1.0 - mask;
+  const torch::Tensor states = stateWeights(b.known, run.info.train.end_weight);
   const torch::Tensor w = levels.weight.index_select(0, b.level).view({B, 1, 1}).to(device);
-  const torch::Tensor err = (out - target.to(device)).square() * free.to(device) * w;
-  return err.sum() / (free.sum().to(device) * run.info.network.state_dim).clamp_min(1.0);
+  const torch::Tensor err = (out - target.to(device)).square() * states.to(device) * w;
+  return err.sum() / (states.sum().to(device) * run.info.network.state_dim).clamp_min(1.0);
 }
 
 // One optimiser step on the loss, then the EMA of the weights (with a warm-up, so that early

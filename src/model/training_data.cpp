@@ -2,6 +2,8 @@
 // normalised, with their rewards; each batch a draw of lines, noise levels and pauses.
 #include "training_data.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -146,6 +148,33 @@ TrainingBatch drawBatch(const TrainingData& td, const TrainConfig& c, at::Genera
     batch.use_estimate = (torch::rand({B, 1}, gen) < 0.5).to(torch::kFloat32);
   }
   return batch;
+}
+
+torch::Tensor stateWeights(const torch::Tensor& known, double end_weight) {
+  const torch::Tensor free = 1.0 - known.to(torch::kFloat32);
+  if (end_weight == 0.0) return free;
+  const std::int64_t B = known.size(0), L = known.size(2);
+  const torch::Tensor k = known.select(1, 0).contiguous();
+  const auto ka = k.accessor<bool, 2>();
+  torch::Tensor w = torch::ones({B, 1, L});
+  auto wa = w.accessor<float, 3>();
+  constexpr double kWidth = 4.0;  // states
+  for (std::int64_t b = 0; b < B; ++b) {
+    std::vector<std::int64_t> distance(static_cast<std::size_t>(L), L + 1);
+    for (std::int64_t t = 0, last = -L - 1; t < L; ++t) {
+      if (ka[b][t]) last = t;
+      distance[static_cast<std::size_t>(t)] = t - last;
+    }
+    for (std::int64_t t = L - 1, next = 2 * L + 1; t >= 0; --t) {
+      if (ka[b][t]) next = t;
+      distance[static_cast<std::size_t>(t)] = std::min(distance[static_cast<std::size_t>(t)], next - t);
+    }
+    for (std::int64_t t = 0; t < L; ++t) {
+      const std::int64_t d = distance[static_cast<std::size_t>(t)];
+      wa[b][0][t] = d == 0 ? 0.0F : d > L ? 1.0F : static_cast<float>(1.0 + end_weight * std::exp(-(d - 1) / kWidth));
+    }
+  }
+  return w;
 }
 
 std::int64_t availableMemoryBytes() {

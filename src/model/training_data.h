@@ -48,6 +48,12 @@ std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> pausedBatch(const Traini
                                                                   const torch::Tensor& part_from = {},
                                                                   const torch::Tensor& part_to = {});
 
+/// The loss weight of every state of a batch's paths from its known-state mask (B, 1, L):
+/// 1 + end_weight * exp(-(d - 1) / 4) for a free state d states from the nearest known one of
+/// its path (TrainConfig::end_weight), 1 where its path has no known state, 0 for the known
+/// states. Returns (B, 1, L) floats; with end_weight 0, 1 - known.
+torch::Tensor stateWeights(const torch::Tensor& known, double end_weight);
+
 /// Throws std::runtime_error naming the scenes, the gigabytes they need and those `available`
 /// when `scenes` grids of `bytes_per_scene` each exceed 80 % of `available` bytes; a negative
 /// `available` (not known) passes.

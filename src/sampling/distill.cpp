@@ -99,6 +99,7 @@ DistillReport distill(const DistillOptions& o) {
   t.orientation = teacher.orientation;
   t.train = teacher.train;
   t.train.known_ends = o.teacher_options.start_repeats;
+  t.train.end_weight = o.end_weight;
   t.checkpoint_every = o.checkpoint_every;
   t.init = o.teacher;
   t.progress = o.progress;

@@ -90,6 +90,9 @@ void addDiffusionFlags(CLI::App* cmd, TrainFlags& f) {
   cmd->add_option("--min-snr-gamma", f.t.train.min_snr_gamma, "gamma of min-snr weighting")->capture_default_str();
   cmd->add_option("--diffusion-steps", f.t.train.diffusion_steps, "K, steps of the cosine noise schedule")->capture_default_str();
   cmd->add_option("--cond-dropout", f.t.train.cond_dropout, "Probability of dropping the return condition")->capture_default_str();
+  cmd->add_option("--end-weight", f.t.train.end_weight,
+                  "Extra loss weight on the free states beside known ones: 1 + W exp(-(d - 1) / 4) at d states from them")
+      ->capture_default_str();
 }
 
 // How the training paths are drawn from the data: pauses, waits, parts, labels.
@@ -189,6 +192,9 @@ void addDistill(CLI::App& app, const std::string& command_line) {
   cmd->add_flag("--end-input", opt->d.end_input,
                 "The student also reads both ends and its progress along the path (NetworkConfig::end_input): one pass "
                 "sees what the harmonizing passes carry");
+  cmd->add_option("--end-weight", opt->d.end_weight,
+                  "Extra loss weight on the states beside the pinned ends (ddp train --end-weight)")
+      ->capture_default_str();
   cmd->add_flag("--resume", opt->d.resume, "Continue from OUT.train, and from OUT.paths.npz without sampling again");
   cmd->add_flag("--quiet", opt->quiet, "No progress bars");
   opt->flags.add(*cmd, false);

@@ -1,4 +1,6 @@
 #include <cmath>
+#include <cstdlib>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -7,6 +9,7 @@
 #include "model/training_data.h"
 #include "ompl_ddp/model/model.h"
 #include "ompl_ddp/util/atomic_file.h"
+#include "ompl_ddp/util/format.h"
 
 using namespace ompl_ddp;
 using ompl_ddp::testing::TempDir;
@@ -173,6 +176,46 @@ TEST(Trainer, SparseMarginIsRecordedAndRefusedOutOfRange) {
   refused(-0.01, scene::RewardType::Sparse, "--sparse-margin must be in [0, 0.1] m, got -0.01");
   refused(0.5, scene::RewardType::Sparse, "--sparse-margin must be in [0, 0.1] m, got 0.5");
   refused(0.01, scene::RewardType::Dense, "--sparse-margin needs --reward sparse");
+}
+
+// The loss weights beside known states (TrainConfig::end_weight), in closed form: a path known
+// at states 0-1 and 8-9 of 10, one known only at state 5, one with none.
+TEST(TrainingBatch, EndWeightFallsWithTheDistanceToTheNearestKnownState) {
+  torch::Tensor known = torch::zeros({3, 1, 10}, torch::kBool);
+  for (const int t : {0, 1, 8, 9}) known[0][0][t] = true;
+  known[1][0][5] = true;
+  const torch::Tensor w = model::stateWeights(known, 2.0);
+  const auto weight = [](int d) { return 1.0 + 2.0 * std::exp(-(d - 1) / 4.0); };
+  const std::vector<int> d0{0, 0, 1, 2, 3, 3, 2, 1, 0, 0};  // states from the nearest known one
+  for (int t = 0; t < 10; ++t) {
+    EXPECT_NEAR(w[0][0][t].item<double>(), d0[static_cast<std::size_t>(t)] == 0 ? 0.0 : weight(d0[static_cast<std::size_t>(t)]), 1e-6) << t;
+    EXPECT_NEAR(w[1][0][t].item<double>(), t == 5 ? 0.0 : weight(std::abs(t - 5)), 1e-6) << t;
+    EXPECT_FLOAT_EQ(w[2][0][t].item<float>(), 1.0F) << t;
+  }
+  EXPECT_TRUE(torch::equal(model::stateWeights(known, 0.0), 1.0 - known.to(torch::kFloat32)));
+}
+
+// The weight enters the loss, is recorded in the checkpoint and refused out of range.
+TEST(Trainer, EndWeightChangesTheLossIsRecordedAndRefusedOutOfRange) {
+  TempDir dir("train_end_weight");
+  auto o = tinyTrainOptions(tinyModels().data, dir.file("plain.ckpt"), scene::RewardType::Dense, 3);
+  const double plain = model::train(o).loss;
+  o.out = dir.file("weighted.ckpt");
+  o.train.end_weight = 8.0;
+  const double weighted = model::train(o).loss;
+  EXPECT_NE(plain, weighted);
+  EXPECT_DOUBLE_EQ(model::readModelInfo(o.out).train.end_weight, 8.0);
+  EXPECT_DOUBLE_EQ(model::readModelInfo(dir.file("plain.ckpt")).train.end_weight, 0.0);
+  for (const double bad : {-1.0, 200.0}) {
+    o.train.end_weight = bad;
+    try {
+      model::train(o);
+      ADD_FAILURE() << "end weight " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--end-weight must be in [0, 100], got " + util::format("%g", bad)), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(TrainingBatch, PausedPathsStayAtTheirEndThenFollowTheLine) {

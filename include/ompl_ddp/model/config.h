@@ -173,6 +173,11 @@ struct TrainConfig {
   /// known: data of sampled paths that already rest N states at each end, as the paths of a
   /// teacher's sampler do (the distilled model, sampling/distill.h).
   int known_ends{0};
+  /// Extra loss weight on the free states beside known ones: a free state d states from the
+  /// nearest known state counts 1 + end_weight * exp(-(d - 1) / 4) in the loss (the loss stays
+  /// a weighted mean), so that the states next to a pinned start or goal, whose error is the
+  /// jump into it, are learned more closely. 0 = every free state alike.
+  double end_weight{0.0};
   std::uint64_t seed{0};
 };
 

@@ -35,7 +35,7 @@ OMPL_DDP_JSON_FIELDS(NetworkConfig, architecture, state_dim, base_dim, dim_mults
                      scene_resolution, scene_distance_scale, end_input)
 OMPL_DDP_JSON_FIELDS(TrainConfig, diffusion_steps, batch, learning_rate, cosine_lr, ema_decay, cond_dropout, prediction,
                      loss_weighting, min_snr_gamma, inpaint_prob, max_inpaint, pause_both, max_free_pause,
-                     max_free_pause_start, part_prob, min_part, sparse_margin, known_ends, seed)
+                     max_free_pause_start, part_prob, min_part, sparse_margin, known_ends, end_weight, seed)
 OMPL_DDP_JSON_REQUIRED_FIELDS(Normalizer, offset, scale)
 OMPL_DDP_JSON_REQUIRED_FIELDS(ModelInfo, network, train, normalizer, reward, return_scale, train_length, orientation, scene,
                               steps, train_seconds, loss, parameters, data_file, command)

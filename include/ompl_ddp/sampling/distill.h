@@ -37,6 +37,8 @@ struct DistillOptions {
   /// valid one: the student learns the paths the best of n would choose instead of every valid
   /// sample (infinity: every valid path).
   double keep_within{std::numeric_limits<double>::infinity()};
+  /// The student's loss weight on the states beside the pinned ends (model::TrainConfig::end_weight).
+  double end_weight{0.0};
   bool resume{false};
   bool progress{true};
   std::string command;  ///< recorded in the student checkpoint
