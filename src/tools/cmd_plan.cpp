@@ -34,7 +34,7 @@ void SamplerFlags::add(CLI::App& cmd, bool with_strategy, const std::vector<std:
   using Options = sampling::SamplerOptions;
   std::string presets;
   for (const auto& p : sampling::samplerPresets()) presets += std::string(presets.empty() ? "" : "; ") + p.name + ": " + p.description;
-  preset_option_ = cmd.add_option("--preset", preset_, "Start from these sampler options instead of the command's (" + presets + ")");
+  preset_option_ = cmd.add_option("--preset", preset_, "Start from these sampler options; the command's own defaults stay where the preset keeps the library's (" + presets + ")");
   for (const sampling::SamplerParameter& p : sampling::samplerParameters()) {
     if (!only.empty() && std::find(only.begin(), only.end(), p.name) == only.end()) continue;
     if (!with_strategy && std::holds_alternative<sampling::Strategy Options::*>(p.field)) continue;
@@ -87,6 +87,13 @@ sampling::SamplerOptions SamplerFlags::resolve() {
       o = sampling::samplerPreset(preset_).options;
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--preset: ") + e.what());
+    }
+    // The command's own defaults (ddp bench's margin) stay where the preset leaves the library's.
+    const Options library;
+    for (const sampling::SamplerParameter& p : sampling::samplerParameters()) {
+      std::visit([&](auto Options::*f) {
+        if (o.*f == library.*f) o.*f = options.*f;
+      }, p.field);
     }
   }
   for (const auto& flag : flags_) {

@@ -24,8 +24,10 @@ struct SamplerFlags {
   /// Registers the flag of every option (or of the options named in `only`; the strategy's
   /// only when `with_strategy`), --preset, --device and --threads.
   void add(CLI::App& cmd, bool with_strategy = true, const std::vector<std::string>& only = {});
-  /// `options`, or the preset given by --preset, with every flag given on the command line
-  /// applied; checked (sampling::validate) and --threads applied. Throws UsageError.
+  /// `options`, or the preset given by --preset over them (the preset's changes from the
+  /// library's defaults replace `options`' fields; a field the preset leaves at the library's
+  /// default keeps the command's, as ddp bench's margin), with every flag given on the command
+  /// line applied; checked (sampling::validate) and --threads applied. Throws UsageError.
   sampling::SamplerOptions resolve();
 
 private:

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <ompl/util/RandomNumbers.h>
@@ -315,6 +316,27 @@ TEST(OmplBench, CrossingQueriesAreDrawnInTheWorldOfTheMargin) {
     EXPECT_GE(run.raw.length, run.shortest * 0.999);
   }
   EXPECT_NE(bench::formatBenchTable(r).find("3 crossing queries (query seed 5"), std::string::npos);
+}
+
+// A preset changes its own options only: ddp bench's margin (3.5 cm, the command's default)
+// stays under --preset fast, and a --margin given with it wins.
+TEST(OmplBench, APresetKeepsTheBenchMargin) {
+  TempDir dir("ompl_bench_preset");
+  const std::string base = std::string(DDP_EXE) + " bench --scene " + tinyModels().scene +
+                           " --planners RRTConnect --query across --time 0.1 --runs 1 --quiet --out " + dir.file("b.log") +
+                           " --table " + dir.file("t.md");
+  const auto margin = [&](const std::string& args) {
+    const auto r = runCommand(base + " " + args);
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.output;
+    std::ifstream in(dir.file("t.md"));
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = text.find("margin ");
+    return at == std::string::npos ? std::string("none") : text.substr(at, text.find(" m,", at) - at);
+  };
+  EXPECT_EQ(margin(""), "margin 0.035");
+  EXPECT_EQ(margin("--preset fast"), "margin 0.035");
+  EXPECT_EQ(margin("--preset fast --margin 0.01"), "margin 0.01");
+  EXPECT_EQ(margin("--margin 0.01 --preset fast"), "margin 0.01");
 }
 
 TEST(OmplBench, UnusableArgumentsAreRefusedWithTheirFlag) {
