@@ -10,7 +10,7 @@ planner_configs:
   DDP:
     type: ompl_ddp::planner::DdpPlanner
     max_batches: 0                      # batches one solve() may draw; 0 = until solved or out of time
-    model_dir: models/scn1              # directory of dense.ckpt and sparse.ckpt, loaded for the scene (now, or when scene_file is set)
+    model_dir: models/scn1              # directory of dense.ckpt, sparse.ckpt and (for distilled) fast.ckpt, loaded for the scene (now, or when scene_file is set)
     scene_file: config/scenes/scn1.yaml # the scene file (YAML) whose world the sampler's cost guidance and checks use
     strategy: cfg-dense                 # which model and which guidance (docs/SAMPLING.md, "The five strategies")
     horizon: 128                        # T: a path has T + 1 states

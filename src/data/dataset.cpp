@@ -83,6 +83,28 @@ void drawPath(Dataset& ds, std::int64_t n, const scene::CollisionWorld& world, g
   storePath(ds, n, world, [&](int t) { return geometry::interpolate(a, b, static_cast<double>(t) / ds.meta.length); });
 }
 
+// An empty set over many scenes of one workspace (meta names it `set_name`, its hash that of
+// every scene's geometry) and the scenes' worlds. Throws for no scenes or another workspace.
+Dataset emptySceneSet(const std::vector<scene::Scene>& scenes, const std::string& set_name, const GenerateOptions& options,
+                      const std::string& caller, std::vector<std::unique_ptr<scene::CollisionWorld>>& worlds) {
+  if (scenes.empty()) throw std::invalid_argument(caller + ": no scenes");
+  std::string hashes;
+  for (const auto& s : scenes) {
+    if (s.workspace_min != scenes.front().workspace_min || s.workspace_max != scenes.front().workspace_max) {
+      throw std::invalid_argument(caller + ": scene '" + s.name + "' has another workspace than '" + scenes.front().name + "'");
+    }
+    worlds.push_back(std::make_unique<scene::CollisionWorld>(s));
+    hashes += scene::formatHash(s.geometryHash());
+  }
+  Dataset ds = emptyDataset(scenes.front(), options);
+  ds.meta.scene_name = set_name;
+  ds.meta.scene_hash = util::fnv1a(hashes);
+  ds.meta.obstacles = -1;
+  ds.scenes = scenes;
+  ds.scene_index.resize(static_cast<std::size_t>(options.paths));
+  return ds;
+}
+
 }  // namespace
 
 Dataset generateDataset(const scene::Scene& scene, const GenerateOptions& options) {
@@ -121,23 +143,9 @@ Dataset pathDataset(const std::vector<geometry::Path>& paths, const scene::Scene
 
 Dataset generateDataset(const std::vector<scene::Scene>& scenes, const std::string& set_name, const GenerateOptions& options) {
   checkOptions(options);
-  if (scenes.empty()) throw std::invalid_argument("generateDataset: no scenes");
   std::vector<std::unique_ptr<scene::CollisionWorld>> worlds;
-  std::string hashes;
-  for (const auto& s : scenes) {
-    if (s.workspace_min != scenes.front().workspace_min || s.workspace_max != scenes.front().workspace_max) {
-      throw std::invalid_argument("generateDataset: scene '" + s.name + "' has another workspace than '" + scenes.front().name + "'");
-    }
-    worlds.push_back(std::make_unique<scene::CollisionWorld>(s));
-    hashes += scene::formatHash(s.geometryHash());
-  }
+  Dataset ds = emptySceneSet(scenes, set_name, options, "generateDataset", worlds);
   geometry::Random rng(options.seed);
-  Dataset ds = emptyDataset(scenes.front(), options);
-  ds.meta.scene_name = set_name;
-  ds.meta.scene_hash = util::fnv1a(hashes);
-  ds.meta.obstacles = -1;
-  ds.scenes = scenes;
-  ds.scene_index.resize(static_cast<std::size_t>(options.paths));
   util::ProgressBar bar("generate", options.paths, "paths", options.progress);
   for (std::int64_t n = 0; n < options.paths; ++n) {
     const std::size_t k = static_cast<std::size_t>(n) % scenes.size();
@@ -146,6 +154,37 @@ Dataset generateDataset(const std::vector<scene::Scene>& scenes, const std::stri
     if ((n & 255) == 0) bar.update(n);
   }
   bar.finish();
+  return ds;
+}
+
+Dataset pathDataset(const std::vector<geometry::Path>& paths, const std::vector<int>& scene_of, const std::vector<scene::Scene>& scenes,
+                    const std::string& set_name, std::uint64_t seed) {
+  if (paths.empty()) throw std::invalid_argument("pathDataset: no paths");
+  if (scene_of.size() != paths.size()) {
+    throw std::invalid_argument("pathDataset: " + std::to_string(scene_of.size()) + " scene indices for " + std::to_string(paths.size()) +
+                                " paths");
+  }
+  GenerateOptions options;
+  options.paths = static_cast<std::int64_t>(paths.size());
+  options.length = static_cast<int>(paths.front().size()) - 1;
+  options.seed = seed;
+  checkOptions(options);
+  std::vector<std::unique_ptr<scene::CollisionWorld>> worlds;
+  Dataset ds = emptySceneSet(scenes, set_name, options, "pathDataset", worlds);
+  for (std::int64_t n = 0; n < ds.paths; ++n) {
+    const geometry::Path& path = paths[static_cast<std::size_t>(n)];
+    const int k = scene_of[static_cast<std::size_t>(n)];
+    if (k < 0 || k >= static_cast<int>(scenes.size())) {
+      throw std::invalid_argument("pathDataset: path " + std::to_string(n) + " of scene " + std::to_string(k) + ", of " +
+                                  std::to_string(scenes.size()));
+    }
+    if (path.size() != paths.front().size()) {
+      throw std::invalid_argument("pathDataset: path " + std::to_string(n) + " has " + std::to_string(path.size()) + " states, the first " +
+                                  std::to_string(paths.front().size()));
+    }
+    ds.scene_index[static_cast<std::size_t>(n)] = static_cast<float>(k);
+    storePath(ds, n, *worlds[static_cast<std::size_t>(k)], [&](int t) { return path[static_cast<std::size_t>(t)]; });
+  }
   return ds;
 }
 

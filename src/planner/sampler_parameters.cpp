@@ -160,7 +160,7 @@ namespace {
 
 const std::vector<PlannerParameter> kPlannerParameters{
     {"max_batches", "unsigned", 0, 1000000, "0", "batches one solve() may draw; 0 = until solved or out of time"},
-    {"model_dir", "path", 0, 0, "", "directory of dense.ckpt and sparse.ckpt, loaded for the scene (now, or when scene_file is set)"},
+    {"model_dir", "path", 0, 0, "", "directory of dense.ckpt, sparse.ckpt and (for distilled) fast.ckpt, loaded for the scene (now, or when scene_file is set)"},
     {"scene_file", "path", 0, 0, "", "the scene file (YAML) whose world the sampler's cost guidance and checks use"},
 };
 

@@ -9,6 +9,7 @@
 #include "ompl_ddp/model/model_json.h"
 #include "ompl_ddp/model/trainer.h"
 #include "ompl_ddp/planner/sampler_parameters.h"
+#include "ompl_ddp/scene/random_scenes.h"
 #include "ompl_ddp/sampling/distill.h"
 #include "sampler_flags.h"
 #include "ompl_ddp/util/format.h"
@@ -176,8 +177,11 @@ void addDistill(CLI::App& app, const std::string& command_line) {
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("distill", "Train a dense model of a scene on its dense model's sampled paths (with --end-input --keep-within 0.03: the shipped fast.ckpt, models/README.md)");
-  cmd->add_option("--scene", opt->d.scene_file, "Scene file (YAML)")->required();
-  cmd->add_option("--teacher", opt->d.teacher, "The scene's dense model (dense.ckpt)")->required();
+  auto* scene = cmd->add_option("--scene", opt->d.scene_file, "Scene file (YAML)");
+  cmd->add_option("--scenes", opt->d.scenes, "Instead of --scene: random:N, N random scenes of --scene-seed, for a teacher of any scene (models/general)")
+      ->excludes(scene);
+  cmd->add_option("--scene-seed", opt->d.scene_seed, "Seed of the random scenes of --scenes")->capture_default_str();
+  cmd->add_option("--teacher", opt->d.teacher, "The scene's dense model (dense.ckpt), or the general model with --scenes")->required();
   cmd->add_option("--out", opt->d.out, "The distilled model to write (fast.ckpt beside dense.ckpt); its paths go to OUT.paths.npz")
       ->required();
   cmd->add_option("--queries", opt->d.queries, "Queries the teacher plans (half crossing, half any)")->check(numberIn(2, 1000000))
@@ -199,6 +203,14 @@ void addDistill(CLI::App& app, const std::string& command_line) {
   cmd->add_flag("--quiet", opt->quiet, "No progress bars");
   opt->flags.add(*cmd, false);
   cmd->callback([opt, command_line]() {
+    if (opt->d.scene_file.empty() && opt->d.scenes.empty()) throw UsageError("distill: give --scene FILE or --scenes random:N");
+    if (!opt->d.scenes.empty()) {
+      try {
+        if (scene::randomSceneCount(opt->d.scenes) == 0) throw std::invalid_argument("\"" + opt->d.scenes + "\": expected random:N");
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--scenes: ") + e.what());
+      }
+    }
     opt->d.teacher_options = opt->flags.resolve();
     opt->d.progress = !opt->quiet;
     opt->d.command = command_line;

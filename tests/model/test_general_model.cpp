@@ -15,6 +15,7 @@
 #include "ompl_ddp/model/trainer.h"
 #include "ompl_ddp/scene/random_scenes.h"
 #include "ompl_ddp/scene/world.h"
+#include "ompl_ddp/sampling/distill.h"
 #include "ompl_ddp/sampling/sampler.h"
 
 using namespace ompl_ddp;
@@ -227,6 +228,70 @@ TEST(GeneralModel, TrainsOnManyScenesAndPlansInAnUnseenOne) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("needs a data set of many scenes"), std::string::npos) << e.what();
   }
+}
+
+// ddp distill over random scenes (--scenes): a teacher of any scene plans queries in each, its
+// paths are kept with their scenes, and the student, with scene and end input, plans in a scene
+// it never saw. Too few queries for the scenes, or both a scene file and random scenes, are refused.
+TEST(GeneralModel, DistillsOverRandomScenesIntoAStudentOfAnyScene) {
+  TempDir dir("general_distill");
+  data::writeDataset(data::generateDataset(scene::randomScenes(12, 3), "random:12@3", fewPaths(600, 48)), dir.file("many.npz"));
+  model::train(tinySceneModel(dir.file("many.npz"), dir.file("teacher.ckpt"), model::SceneInput::Distance, 400, 8));
+  sampling::DistillOptions o;
+  o.scenes = "random:3";
+  o.scene_seed = 5;
+  o.teacher = dir.file("teacher.ckpt");
+  o.out = dir.file("student.ckpt");
+  o.queries = 12;
+  o.steps = 2;
+  o.checkpoint_every = 2;
+  o.end_input = true;
+  o.progress = false;
+  o.teacher_options.horizon = 48;
+  o.teacher_options.samples = 2;
+  o.teacher_options.steps = 4;
+  o.teacher_options.harmonize = 0;
+  const sampling::DistillReport r = sampling::distill(o);
+  ASSERT_GE(r.paths, 1);
+  const data::Dataset kept = data::readDataset(o.out + ".paths.npz");
+  ASSERT_EQ(kept.scenes.size(), 3u);
+  EXPECT_EQ(kept.meta.scene_name, "random:3@5");
+  ASSERT_EQ(kept.scene_index.size(), static_cast<std::size_t>(r.paths));
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(kept.scenes[k].obstacles.size(), scene::randomScene(5, static_cast<int>(k)).obstacles.size());
+  EXPECT_TRUE(std::is_sorted(kept.scene_index.begin(), kept.scene_index.end()));
+  EXPECT_LE(kept.scene_index.back(), 2.0F);
+
+  const auto student = model::DiffusionModel::load(o.out);
+  EXPECT_EQ(student->info().scene.scope, model::ModelScope::Workspace);
+  EXPECT_EQ(student->info().network.scene_input, model::SceneInput::Distance);
+  EXPECT_TRUE(student->info().network.end_input);
+  EXPECT_EQ(student->info().train.known_ends, o.teacher_options.start_repeats);
+  UnseenScene u(student, scene::randomScene(99, 0), 48, 4, 0);
+  u.options.distilled = false;  // the student as the dense model of its set
+  const auto planned = u.sample();
+  ASSERT_EQ(planned.paths.size(), 2u);
+  EXPECT_EQ(planned.paths[0].back().position, u.goal.position);
+
+  const auto refused = [&](sampling::DistillOptions bad, const std::string& text) {
+    bad.out = dir.file("never.ckpt");
+    try {
+      sampling::distill(bad);
+      ADD_FAILURE() << text << ": accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  sampling::DistillOptions few = o;
+  few.queries = 5;
+  refused(few, "distill: --queries 5 for 3 scenes: give at least 2 a scene");
+  sampling::DistillOptions both = o;
+  both.scene_file = sourcePath("config/scenes/scn1.yaml");
+  refused(both, "give a scene file or random scenes");
+  sampling::DistillOptions none = o;
+  none.scenes = "boxes:3";
+  refused(none, "--scenes \"boxes:3\": expected random:N");
+  EXPECT_THROW(data::pathDataset(std::vector<geometry::Path>(1, geometry::Path(49)), {3}, scene::randomScenes(3, 5), "x", 0),
+               std::invalid_argument);
 }
 
 TEST(GeneralModel, AModelOfAnEmptySceneMayPlanAnywhereInItsWorkspace) {

@@ -70,6 +70,11 @@ Dataset generateDataset(const std::vector<scene::Scene>& scenes, const std::stri
 /// straight lines, labelled by the scene's world: the sampled paths a distilled model learns
 /// from (sampling/distill.h). `seed` is recorded as the set's.
 Dataset pathDataset(const std::vector<geometry::Path>& paths, const scene::Scene& scene, std::uint64_t seed);
+/// The same over many scenes of one workspace: path n lies in scene scene_of[n], labelled by
+/// that scene's world; meta as generateDataset's over the scenes. Throws std::invalid_argument
+/// for no paths, an index out of range, paths of different lengths or scenes of different workspaces.
+Dataset pathDataset(const std::vector<geometry::Path>& paths, const std::vector<int>& scene_of, const std::vector<scene::Scene>& scenes,
+                    const std::string& set_name, std::uint64_t seed);
 
 /// Writes the .npz atomically (temporary file + rename).
 void writeDataset(const Dataset& dataset, const std::string& path);

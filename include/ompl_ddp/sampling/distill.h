@@ -21,11 +21,16 @@ namespace ompl_ddp::sampling {
 
 struct DistillOptions {
   std::string scene_file;
-  std::string teacher;  ///< the scene's dense model checkpoint
+  /// Instead of scene_file, random scenes ("random:N", scene::randomScenes of scene_seed) for a
+  /// teacher of any scene (models/general): the queries are split over them and the student
+  /// learns each path with its scene, as the general model's training does.
+  std::string scenes;
+  std::uint64_t scene_seed{7};
+  std::string teacher;  ///< the scene's dense model checkpoint (or the general model)
   /// The student checkpoint to write (models/SCENE/fast.ckpt); the teacher's paths are kept
   /// as out + ".paths.npz", so that a second run trains from them without sampling again.
   std::string out;
-  int queries{2000};  ///< half crossing queries (crossingQueries), half any two free poses
+  int queries{2000};  ///< half crossing queries (crossingQueries), half any two free poses; over all scenes
   std::uint64_t query_seed{7};
   SamplerOptions teacher_options;  ///< the teacher's sampler: the defaults, strategy cfg-dense
   std::int64_t steps{10000};       ///< the student's training steps
