@@ -88,7 +88,7 @@ if [ -f "$out/fast.ckpt" ]; then
 else
   "$ddp" distill --quiet --scene "$scene" --teacher "$work/fast.teacher.ckpt" --out "$work/fast.ckpt" --queries "$distill_queries" \
     --train-steps "$distill_steps" --checkpoint-every $(( distill_steps < 1000 ? distill_steps : 1000 )) --threads 1 \
-    --end-input --keep-within 0.03 --resume > "$work/fast.log" 2>&1 || { echo "$0: the distillation failed; see $work/fast.log" >&2; exit 1; }
+    --end-input --keep-within 0.03 --end-weight 16 --resume > "$work/fast.log" 2>&1 || { echo "$0: the distillation failed; see $work/fast.log" >&2; exit 1; }
   cat "$work/fast.log"
   cp "$work/fast.ckpt" "$out/fast.ckpt"
 fi
