@@ -9,7 +9,6 @@
 #include "ompl_ddp/model/model_json.h"
 #include "ompl_ddp/model/trainer.h"
 #include "ompl_ddp/planner/sampler_parameters.h"
-#include "ompl_ddp/scene/random_scenes.h"
 #include "ompl_ddp/sampling/distill.h"
 #include "sampler_flags.h"
 #include "ompl_ddp/util/format.h"
@@ -203,14 +202,6 @@ void addDistill(CLI::App& app, const std::string& command_line) {
   cmd->add_flag("--quiet", opt->quiet, "No progress bars");
   opt->flags.add(*cmd, false);
   cmd->callback([opt, command_line]() {
-    if (opt->d.scene_file.empty() && opt->d.scenes.empty()) throw UsageError("distill: give --scene FILE or --scenes random:N");
-    if (!opt->d.scenes.empty()) {
-      try {
-        if (scene::randomSceneCount(opt->d.scenes) == 0) throw std::invalid_argument("\"" + opt->d.scenes + "\": expected random:N");
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--scenes: ") + e.what());
-      }
-    }
     opt->d.teacher_options = opt->flags.resolve();
     opt->d.progress = !opt->quiet;
     opt->d.command = command_line;

@@ -447,6 +447,18 @@ TEST(CliDistill, TheStudentLearnsTheTeachersPathsAndPlansAsFastCkpt) {
                      " --train-steps 0"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("--train-steps"), std::string::npos) << r.output;
+  // Random scenes instead of a scene file (the general model's student, test GeneralModel.*):
+  // one or the other, by name.
+  r = runCommand(ddp("distill --quiet --scenes boxes:3 --teacher " + tinyModels().dir + "/dense.ckpt --out " + dir.file("x.ckpt")));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("--scenes \"boxes:3\": expected random:N"), std::string::npos) << r.output;
+  r = runCommand(ddp("distill --quiet --teacher " + tinyModels().dir + "/dense.ckpt --out " + dir.file("x.ckpt")));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("give a scene file or random scenes (--scene or --scenes)"), std::string::npos) << r.output;
+  r = runCommand(ddp("distill --quiet --scene " + scene + " --scenes random:2 --teacher " + tinyModels().dir + "/dense.ckpt --out " +
+                     dir.file("x.ckpt")));
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("excludes"), std::string::npos) << r.output;
 }
 
 // The presets beside the option table: each is the defaults with its named changes, --preset
