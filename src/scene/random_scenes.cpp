@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "ompl_ddp/geometry/random.h"
+#include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/parse.h"
 
 namespace ompl_ddp::scene {
@@ -92,17 +93,21 @@ Scene randomScene(std::uint64_t seed, int index, const RandomSceneOptions& o) {
   s.source = "random:" + std::to_string(seed);
   s.workspace_min = o.workspace_min;
   s.workspace_max = o.workspace_max;
+  if (!(o.wall_share >= 0.0 && o.wall_share <= 0.6)) {
+    throw std::invalid_argument("random scenes: the wall share must be in [0, 0.6], got " + util::format("%g", o.wall_share));
+  }
   const double layout = rng.uniform();
+  const double walls_end = 0.25 + o.wall_share, tables_end = walls_end + 0.15;
   if (layout < 0.25) {
     addCuboid(rng, o, s.obstacles);
-  } else if (layout < 0.45) {
+  } else if (layout < walls_end) {
     addWall(rng, o, s.obstacles);
-  } else if (layout < 0.6) {
+  } else if (layout < tables_end) {
     addTable(rng, o, s.obstacles);
   }
   // Free boxes and spheres: one at least where no layout was drawn.
   const int extra = static_cast<int>(rng.uniform() * (o.max_obstacles + 1));
-  const int count = layout < 0.6 ? std::min(extra, 2) : std::max(1, extra);
+  const int count = layout < tables_end ? std::min(extra, 2) : std::max(1, extra);
   for (int k = 0; k < count; ++k) {
     if (rng.uniform() < 0.7) {
       s.obstacles.push_back(randomBox(rng, o, 0.1, 0.45, 0.4));

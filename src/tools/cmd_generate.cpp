@@ -4,6 +4,7 @@
 #include "cli.h"
 #include "ompl_ddp/data/dataset.h"
 #include "ompl_ddp/scene/random_scenes.h"
+#include "ompl_ddp/util/format.h"
 #include "ompl_ddp/util/progress.h"
 
 namespace ompl_ddp::cli {
@@ -13,6 +14,7 @@ void addGenerateCommand(CLI::App& app) {
     std::string scene;
     std::string scenes;
     std::uint64_t scene_seed = 0;
+    scene::RandomSceneOptions random;
     std::string out;
     data::GenerateOptions gen;
     bool quiet = false;
@@ -23,6 +25,10 @@ void addGenerateCommand(CLI::App& app) {
   auto* many = cmd->add_option("--scenes", opt->scenes, "random:N: N random scenes of the shipped workspace (the general model's data)");
   one->excludes(many);
   cmd->add_option("--scene-seed", opt->scene_seed, "With --scenes: seed of the random scenes")->capture_default_str();
+  cmd->add_option("--wall-share", opt->random.wall_share,
+                  "With --scenes: the share of scenes that are a wall with a gap at one side (other scenes of the seed than the default's)")
+      ->check(CLI::Range(0.0, 0.6))
+      ->capture_default_str();
   cmd->add_option("--paths", opt->gen.paths, "Number of straight paths")->capture_default_str();
   cmd->add_option("--length", opt->gen.length, "T: segments per path (T+1 states)")->capture_default_str();
   cmd->add_option("--seed", opt->gen.seed, "Random seed")->capture_default_str();
@@ -43,8 +49,9 @@ void addGenerateCommand(CLI::App& app) {
         throw UsageError(std::string("--scenes: ") + e.what());
       }
       if (count == 0) throw UsageError("--scenes: \"" + opt->scenes + "\": expected random:N");
-      const std::string name = opt->scenes + "@" + std::to_string(opt->scene_seed);
-      ds = data::generateDataset(scene::randomScenes(count, opt->scene_seed), name, opt->gen);
+      std::string name = opt->scenes + "@" + std::to_string(opt->scene_seed);
+      if (opt->random.wall_share != scene::RandomSceneOptions{}.wall_share) name += util::format(",walls %g", opt->random.wall_share);
+      ds = data::generateDataset(scene::randomScenes(count, opt->scene_seed, opt->random), name, opt->gen);
     }
     const double gen_s = timer.elapsedSeconds();
     data::writeDataset(ds, opt->out);

@@ -17,6 +17,10 @@ struct RandomSceneOptions {
   Eigen::Vector3d workspace_min{0.3, -0.25, 0.3};
   Eigen::Vector3d workspace_max{0.5, 0.25, 0.6};
   int max_obstacles{4};  ///< of the free boxes and spheres; a layout adds its own parts
+  /// The share of scenes laid out as a wall with a gap at one side (in [0, 0.6]); the cuboids
+  /// keep 0.25, the tables 0.15, the scenes of free boxes and spheres the rest. The default 0.2
+  /// draws the scenes of every shipped set; another share draws other scenes of the same seed.
+  double wall_share{0.2};
 };
 
 /// Scene `index` of the set drawn with `seed`, named "random-SEED-INDEX". Every obstacle reaches
