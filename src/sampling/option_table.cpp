@@ -88,7 +88,8 @@ SamplerOptions distilledOptions() {
 }
 
 const std::vector<SamplerPreset> kPresets{
-    {"default", "the sampler's defaults: ddp plan, ddp eval, ddp bench, DdpPlanner", SamplerOptions{}},
+    {"default", "the sampler's defaults: ddp plan, ddp eval, ddp bench, DdpPlanner (as --preset it changes nothing of a command's own)",
+     SamplerOptions{}},
     {"paper", "the paper's open-loop studies (ddp report): w = 1.2 throughout, every sample denoised on its own", paperOptions()},
     {"loop", "the closed loop (ddp run, ddp experiment): best of n by dense return, no particle resampling", loopOptions()},
     {"general", "a model of any scene (models/general; DdpPlanner's default with one): a light collision cost, w_c 0.003 below 1.5 cm",

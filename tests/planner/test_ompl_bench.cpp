@@ -335,6 +335,7 @@ TEST(OmplBench, APresetKeepsTheBenchMargin) {
   };
   EXPECT_EQ(margin(""), "margin 0.035");
   EXPECT_EQ(margin("--preset fast"), "margin 0.035");
+  EXPECT_EQ(margin("--preset default"), "margin 0.035");  // changes nothing of the command's own
   EXPECT_EQ(margin("--preset fast --margin 0.01"), "margin 0.01");
   EXPECT_EQ(margin("--margin 0.01 --preset fast"), "margin 0.01");
 }
