@@ -40,6 +40,15 @@ planner_configs:
     scene_file: config/scenes/scn1.yaml
     strategy: cfg-sparse+cg
     return_condition: 0.0
+  DDPFast:                             # the preset distilled: the student fast.ckpt, 7 passes of n paths (docs/PLANNER.md)
+    type: ompl_ddp::planner::DdpPlanner
+    model_dir: models/scn1
+    scene_file: config/scenes/scn1.yaml
+    distilled: 1
+    steps: 4
+    harmonize: 1
+    guidance_scale: 1
+    late_guidance_scale: 1
   RRTstarSeeded:
     type: ompl_ddp::planner::SeededRRTstar
     diffusion_ratio: 0.5                # fraction of samples drawn from the diffusion paths

@@ -98,7 +98,7 @@ const std::vector<SamplerPreset> kPresets{
      fastOptions()},
     {"distilled",
      "the distilled model fast.ckpt (ddp distill --end-input) for the dense model's strategies: w = 1, 4 steps with 1 harmonizing "
-     "pass (7 passes of n); as valid and as short as the default in scn1, scn2 and wall, a goal jump 0.04 cm larger in scn1",
+     "pass (7 passes of n); in scn1, scn2 and wall as valid and as short as the default or more, with smaller jumps and more clearance",
      distilledOptions()},
 };
 

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/tiny_model.h"
+#include "ompl_ddp/data/dataset.h"
 #include "ompl_ddp/planner/sampler_parameters.h"
 #include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/util/atomic_file.h"
@@ -290,6 +291,7 @@ TEST(TrainModelsScript, MakesBothModelsOfASceneChosenByValidationAndResumes) {
   EXPECT_NE(fast.output.find("end_input true"), std::string::npos) << fast.output;
   EXPECT_NE(fast.output.find("known_ends 5"), std::string::npos) << fast.output;
   EXPECT_NE(fast.output.find("--keep-within 0.03"), std::string::npos) << fast.output;
+  EXPECT_NE(fast.output.find("--retime"), std::string::npos) << fast.output;  // the teacher's paths re-timed
 
   r = runCommand(command);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -395,6 +397,29 @@ TEST(CliDistill, TheStudentLearnsTheTeachersPathsAndPlansAsFastCkpt) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("known_ends 5"), std::string::npos) << r.output;  // the sampler's 5 pinned states
   EXPECT_NE(r.output.find("data: fast.ckpt.paths.npz"), std::string::npos) << r.output;
+
+  // The sampler's flags are the teacher's: with --retime the kept paths have their free states
+  // spread evenly along each path, where the model's own timing varies from step to step.
+  const std::string even = dir.file("even.ckpt");
+  r = runCommand(ddp("distill --quiet --scene " + scene + " --teacher " + tinyModels().dir + "/dense.ckpt --out " + even +
+                     " --queries 4 --train-steps 2 --checkpoint-every 2 --horizon 32 --samples 3 --steps 4 --harmonize 0 --retime"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto largestStepOverMean = [](const std::string& file) {
+    const ompl_ddp::data::Dataset d = ompl_ddp::data::readDataset(file);
+    double largest = 0;
+    for (std::int64_t p = 0; p < d.paths; ++p) {
+      double sum = 0, top = 0;
+      for (int t = 4; t < d.states() - 5; ++t) {  // the free states between the 5 pinned at each end
+        const double step = (d.pose(p, t + 1).position - d.pose(p, t).position).norm();
+        sum += step;
+        top = std::max(top, step);
+      }
+      largest = std::max(largest, top / (sum / (d.states() - 9)));
+    }
+    return largest;
+  };
+  EXPECT_GT(largestStepOverMean(out + ".paths.npz"), 2.0);  // 4.06 here
+  EXPECT_LT(largestStepOverMean(even + ".paths.npz"), 1.5);  // 1.21: shorter only where a step cuts a corner
 
   r = runCommand(run + " --resume");
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -489,6 +489,14 @@ TEST(DdpPlanner, TheExampleParameterFileConfiguresEveryPlannerItNames) {
   sparse["model_dir"] = ompl_ddp::testing::tinyModels().dir;
   EXPECT_TRUE(ddp.params().setParams(sparse));
   EXPECT_EQ(ddp.getStrategy(), "cfg-sparse+cg");
+  // The entry DDPFast is the preset distilled, nothing else (its seed drawn from ompl::RNG).
+  auto fast = planner::readPlannerConfig(file, "DDPFast").parameters;
+  fast["model_dir"] = ompl_ddp::testing::tinyModels().dir;
+  planner::DdpPlanner distilled(si);
+  EXPECT_TRUE(distilled.params().setParams(fast));
+  sampling::SamplerOptions preset = sampling::samplerPreset("distilled").options;
+  preset.seed = distilled.getSamplerOptions().seed;
+  EXPECT_EQ(nlohmann::json(distilled.getSamplerOptions()).dump(), nlohmann::json(preset).dump());
   try {
     planner::readPlannerConfig(file, "BITstar");
     FAIL() << "no such entry";
