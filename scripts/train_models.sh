@@ -71,7 +71,7 @@ cat "$work/select-dense.log" "$work/select-sparse.log"
 # The distilled model (models/README.md, "A student that sees both ends"): the chosen dense
 # model plans DISTILL_QUERIES random queries (half crossing) with the sampler's defaults, its
 # paths re-timed (--retime: the free states spread evenly along each path); of each batch the
-# valid paths within 3 % of its shortest valid one train a student from its weights that also
+# valid paths within 1 % of its shortest valid one train a student from its weights that also
 # reads both pinned ends. The teacher is kept as work/fast.teacher.ckpt: when another
 # dense model was chosen, the student is made again from its paths; else a finished student is
 # kept and an unfinished one resumed.
@@ -89,7 +89,7 @@ if [ -f "$out/fast.ckpt" ]; then
 else
   "$ddp" distill --quiet --scene "$scene" --teacher "$work/fast.teacher.ckpt" --out "$work/fast.ckpt" --queries "$distill_queries" \
     --train-steps "$distill_steps" --checkpoint-every $(( distill_steps < 1000 ? distill_steps : 1000 )) --threads 1 \
-    --end-input --keep-within 0.03 --end-weight 16 --retime --resume > "$work/fast.log" 2>&1 || { echo "$0: the distillation failed; see $work/fast.log" >&2; exit 1; }
+    --end-input --keep-within 0.01 --end-weight 16 --retime --resume > "$work/fast.log" 2>&1 || { echo "$0: the distillation failed; see $work/fast.log" >&2; exit 1; }
   cat "$work/fast.log"
   cp "$work/fast.ckpt" "$out/fast.ckpt"
 fi

@@ -175,7 +175,7 @@ void addDistill(CLI::App& app, const std::string& command_line) {
     SamplerFlags flags;
   };
   auto opt = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("distill", "Train a dense model of a scene on its dense model's sampled paths (with --end-input --keep-within 0.03 --end-weight 16 --retime: the shipped fast.ckpt, models/README.md; the sampler's flags are the teacher's)");
+  auto* cmd = app.add_subcommand("distill", "Train a dense model of a scene on its dense model's sampled paths (with --end-input --keep-within 0.01 --end-weight 16 --retime: the shipped fast.ckpt, models/README.md; the sampler's flags are the teacher's)");
   auto* scene = cmd->add_option("--scene", opt->d.scene_file, "Scene file (YAML)");
   cmd->add_option("--scenes", opt->d.scenes, "Instead of --scene: random:N, N random scenes of --scene-seed, for a teacher of any scene (models/general)")
       ->excludes(scene);

@@ -290,7 +290,7 @@ TEST(TrainModelsScript, MakesBothModelsOfASceneChosenByValidationAndResumes) {
   ASSERT_EQ(fast.exit_code, 0) << fast.output;
   EXPECT_NE(fast.output.find("end_input true"), std::string::npos) << fast.output;
   EXPECT_NE(fast.output.find("known_ends 5"), std::string::npos) << fast.output;
-  EXPECT_NE(fast.output.find("--keep-within 0.03"), std::string::npos) << fast.output;
+  EXPECT_NE(fast.output.find("--keep-within 0.01"), std::string::npos) << fast.output;
   EXPECT_NE(fast.output.find("--retime"), std::string::npos) << fast.output;  // the teacher's paths re-timed
 
   r = runCommand(command);
