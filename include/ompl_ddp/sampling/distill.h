@@ -8,8 +8,9 @@
 // match or pass the teacher's 45 of 2n except for 0.1-0.3 cm larger jumps into the pinned
 // states (models/README.md, "Fast queries"), which a loss weight beside the pinned states
 // (end_weight) shrinks to within 0.04 cm of the default's, and re-timing the teacher's paths
-// (teacher_options.retime: the student learns evenly spaced paths) to about half the default's. The shipped models/SCN/fast.ckpt are
-// such students (scripts/train_models.sh makes them); the preset distilled samples them. Over
+// (teacher_options.retime: the student learns evenly spaced paths) to about half the
+// default's. The shipped models/SCN/fast.ckpt are such students (scripts/train_models.sh makes
+// them); the preset distilled samples them. Over
 // random scenes (scenes) the teacher is the general model and the student keeps its scene input
 // (tried once, less valid than its teacher: models/README.md, "The general model").
 #pragma once
