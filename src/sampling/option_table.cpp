@@ -98,7 +98,7 @@ const std::vector<SamplerPreset> kPresets{
      fastOptions()},
     {"distilled",
      "the distilled model fast.ckpt (ddp distill --end-input) for the dense model's strategies: w = 1, 4 steps with 1 harmonizing "
-     "pass (7 passes of n); in scn1, scn2 and wall as valid and as short as the default or more, with smaller jumps and more clearance",
+     "pass (7 passes of n); in scn1, scn2 and wall as valid as the default (more in wall), 1.17-1.22x the shortest, smaller jumps, more clearance",
      distilledOptions()},
 };
 
