@@ -30,6 +30,8 @@ planner_configs:
     retime: 0                           # spread the free states evenly in arc length along the sampled path (its geometry unchanged); off = the model's own timing
     prefer_short: 1                     # best of n: the shortest valid path; off = the valid one of highest dense return (Diffuser's choice)
     start_noise: 1                      # fraction of the chain run: 1 from pure noise, s < 1 from the straight segment noised to step s (K - 1) (SDEdit)
+    route_start: 0                      # with start_noise < 1: the warm start is the scene's shortest free route (a grid search keeping route_clearance where it can), not the straight segment
+    route_clearance: 0.025              # route_start: clearance (m) the route keeps beyond margin; where start or goal is nearer an obstacle, margin, else none
     harmonize: 3                        # extra noise-and-denoise passes of each step (RePaint's resampling)
     steer: 200                          # particle resampling after each step but the last two, by exp(-steer x the colliding fraction of each predicted path); 0 = off
     distilled: 0                        # the dense model's strategies sample from the distilled model fast.ckpt of the model directory (ddp distill; the preset distilled)

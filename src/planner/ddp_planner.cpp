@@ -166,11 +166,14 @@ void DdpPlanner::setModelDirectory(const std::string& dir) {
   }
   if (models.anyScene()) {  // the scene comes from the validity checker when solving
     any_scene_models_ = std::move(models);
-    // Such a model plans with the preset general's light collision cost unless one was chosen.
+    // Such a model plans with the preset general (its light collision cost and its start from
+    // the scene's route) unless a collision cost was chosen.
     if (!options_.cost_weight_collision) {
       const sampling::SamplerOptions& general = sampling::samplerPreset("general").options;
       options_.cost_weight_collision = general.cost_weight_collision;
       options_.collision_margin = general.collision_margin;
+      options_.start_noise = general.start_noise;
+      options_.route_start = general.route_start;
     }
     sampler_.reset();
     paths_.reset();

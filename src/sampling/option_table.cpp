@@ -40,6 +40,10 @@ const std::vector<SamplerParameter> kParameters{
      "best of n: the shortest valid path; off = the valid one of highest dense return (Diffuser's choice)"},
     {"start_noise", &Options::start_noise, 0.001, 0.001, 1.0,
      "fraction of the chain run: 1 from pure noise, s < 1 from the straight segment noised to step s (K - 1) (SDEdit)"},
+    {"route_start", &Options::route_start, 0, 0, 0,
+     "with start_noise < 1: the warm start is the scene's shortest free route (a grid search keeping route_clearance where it can), not the straight segment"},
+    {"route_clearance", &Options::route_clearance, 0.0, 0.001, 0.2,
+     "route_start: clearance (m) the route keeps beyond margin; where start or goal is nearer an obstacle, margin, else none"},
     {"harmonize", &Options::harmonize, 0, 1, 20, "extra noise-and-denoise passes of each step (RePaint's resampling)"},
     {"steer", &Options::steer, 0.0, 1.0, 1e6,
      "particle resampling after each step but the last two, by exp(-steer x the colliding fraction of each predicted path); 0 = off"},
@@ -67,7 +71,9 @@ SamplerOptions loopOptions() {
 SamplerOptions generalOptions() {
   SamplerOptions o;
   o.cost_weight_collision = 0.003;
-  o.collision_margin = 0.015;
+  o.collision_margin = 0.02;
+  o.start_noise = 0.3;  // from the route noised to step 0.3 (K - 1): the model smooths it and keeps it off the obstacles
+  o.route_start = true;
   return o;
 }
 
@@ -92,7 +98,8 @@ const std::vector<SamplerPreset> kPresets{
      SamplerOptions{}},
     {"paper", "the paper's open-loop studies (ddp report): w = 1.2 throughout, every sample denoised on its own", paperOptions()},
     {"loop", "the closed loop (ddp run, ddp experiment): best of n by dense return, no particle resampling", loopOptions()},
-    {"general", "a model of any scene (models/general; DdpPlanner's default with one): a light collision cost, w_c 0.003 below 1.5 cm",
+    {"general", "a model of any scene (models/general; DdpPlanner's default with one): from the scene's shortest route noised to 0.3 of the "
+     "chain, a light collision cost (w_c 0.003 below 2 cm)",
      generalOptions()},
     {"fast", "fewer passes: no guidance (w = 1, one pass a step), 6 steps with 1 harmonizing pass; about 7x faster, less valid in wall",
      fastOptions()},

@@ -12,6 +12,7 @@
 #include "reverse_process.h"
 #include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/scene/reward.h"
+#include "ompl_ddp/scene/shortest_path.h"
 #include "ompl_ddp/util/format.h"
 
 namespace ompl_ddp::sampling {
@@ -115,6 +116,10 @@ void validate(const SamplerOptions& o) {
     bad("samples x (horizon + 1) = " + std::to_string(static_cast<std::int64_t>(o.samples) * (o.horizon + 1)) +
         " states exceeds the limit of " + std::to_string(kMaxBatchStates) + " per batch (memory); use fewer samples or a shorter horizon");
   }
+  if (o.route_start && o.start_noise >= 1.0) {
+    bad("route_start needs start_noise < 1 (the route is noised to step start_noise (K - 1); route_start off starts from pure noise), got start_noise " +
+        util::format("%g", o.start_noise));
+  }
   if (o.start_repeats + o.goal_repeats >= o.horizon + 1) {
     bad("start_repeats + goal_repeats = " + std::to_string(o.start_repeats + o.goal_repeats) +
         " leaves no free state in a path of horizon " + std::to_string(o.horizon) + " (" + std::to_string(o.horizon + 1) + " states)");
@@ -207,12 +212,12 @@ std::pair<geometry::Pose, geometry::Pose> onOneHemisphere(geometry::Pose start, 
   return {start, goal};
 }
 
-// Denormalised paths with unit quaternions, continuous in sign, and the pinned states set
-// exactly (not through float32).
+// Denormalised paths inside the scene's workspace with unit quaternions, continuous in sign, and
+// the pinned states set exactly (not through float32).
 // With positions only (OrientationMode::Progress) the orientations are slerped from the start
 // to the goal by arc-length progress.
 std::vector<geometry::Path> decodePaths(const torch::Tensor& x, const model::Normalizer& normalizer, const geometry::Pose& start,
-                                        const geometry::Pose& goal, int start_repeats, int goal_repeats) {
+                                        const geometry::Pose& goal, int start_repeats, int goal_repeats, const scene::Scene& scene) {
   const torch::Tensor out = x.to(torch::kFloat64).contiguous();
   auto a = out.accessor<double, 3>();
   const int n = static_cast<int>(x.size(0));
@@ -227,6 +232,9 @@ std::vector<geometry::Path> decodePaths(const torch::Tensor& x, const model::Nor
       geometry::Vector7 v = fill;
       for (int ch = 0; ch < D; ++ch) v[ch] = a[b][ch][t];
       v = normalizer.denormalize(v);
+      // A state outside the workspace is invalid whatever its clearance: the nearest point of
+      // the workspace box instead (queries at a face otherwise fail on states a hair beyond it).
+      v.head<3>() = v.head<3>().cwiseMax(scene.workspace_min).cwiseMin(scene.workspace_max);
       if (v.tail<4>().norm() < 1e-9) v.tail<4>() = geometry::toVector(t > 0 ? path[static_cast<std::size_t>(t - 1)] : start).tail<4>();
       path[static_cast<std::size_t>(t)] = geometry::fromVector(v);
     }
@@ -387,7 +395,8 @@ struct ReverseRun {
       const int k0 = static_cast<int>(std::lround(o.start_noise * (sch.steps() - 1)));
       steps = sch.stridedSteps(std::min(o.steps, k0 + 1), k0);
       const double ab = sch.alphaBar(k0);
-      x = std::sqrt(ab) * straightSegment(cond, o.start_repeats, o.goal_repeats) + std::sqrt(1.0 - ab) * x;
+      const torch::Tensor warm = o.route_start ? routeSegment() : straightSegment(cond, o.start_repeats, o.goal_repeats);
+      x = std::sqrt(ab) * warm + std::sqrt(1.0 - ab) * x;
     }
     x = applyConditioning(x, cond);
     // A model with scene input reads the scene at its own last estimate of the paths; none yet.
@@ -396,6 +405,35 @@ struct ReverseRun {
       scene_features = torch::zeros({n, info.network.sceneChannels(), L});
       if (info.network.sceneCodeSize() > 0) scene_code = model::sceneCode(grid_tensor, info.network.scene_distance_scale);
     }
+  }
+
+  // SamplerOptions::route_start: the pinned states of cond with the free ones spread evenly
+  // along the scene's shortest route, orientations slerped by progress. The route keeps
+  // route_clearance beyond the margin the paths must keep where start and goal allow it, else
+  // the margin, else it only avoids the obstacles; the straight segment when there is none.
+  torch::Tensor routeSegment() const {
+    std::vector<Eigen::Vector3d> route;
+    for (const double keep : {o.margin + o.route_clearance, o.margin}) {
+      if (keep <= 0 || !route.empty()) continue;
+      scene::Scene wide = world.scene();
+      wide.end_effector_radius += keep;
+      route = scene::shortestPath(scene::CollisionWorld(wide), start.position, goal.position);
+    }
+    if (route.size() < 2) route = scene::shortestPath(world, start.position, goal.position);
+    if (route.size() < 2) return straightSegment(cond, o.start_repeats, o.goal_repeats);
+    geometry::Path polyline;
+    for (const Eigen::Vector3d& p : route) polyline.emplace_back(p, start.orientation);
+    geometry::orientByProgress(polyline, start.orientation, goal.orientation);
+    const int first = o.start_repeats - 1, last = L - o.goal_repeats;
+    const geometry::Path even = geometry::resampleEvenly(polyline, last - first + 1);
+    torch::Tensor out = cond.values.clone();
+    auto a = out.accessor<float, 3>();
+    for (int t = first; t <= last; ++t) {
+      const geometry::Vector7 v = info.normalizer.normalize(geometry::toVector(even[static_cast<std::size_t>(t - first)]));
+      for (int ch = 0; ch < D; ++ch) a[0][ch][t] = static_cast<float>(v[ch]);
+    }
+    // The pinned states beyond first and last keep cond's values, as straightSegment's do.
+    return out;
   }
 
   // The network's (guided) prediction at step k, and the scene features of its estimate.
@@ -490,7 +528,7 @@ SampleResult DiffusionSampler::sample(const geometry::Pose& start_in, const geom
   result.denoise_ms = elapsedMs(t_start);
   {
     Timed t(run.profile.decode_ms);
-    result.paths = decodePaths(run.x, m.info().normalizer, start, goal, o.start_repeats, o.goal_repeats);
+    result.paths = decodePaths(run.x, m.info().normalizer, start, goal, o.start_repeats, o.goal_repeats, world_->scene());
   }
   {
     Timed t(run.profile.scoring_ms);

@@ -65,11 +65,7 @@ public:
     const double nodes = static_cast<double>(n_[0]) * n_[1] * n_[2];
     if (nodes > 2e7) throw std::invalid_argument("shortest path: grid of " + std::to_string(nodes) + " nodes is too fine");
     count_ = n_[0] * n_[1] * n_[2];
-    clearance_.resize(static_cast<std::size_t>(count_) + 2);
-    for (int id = 0; id < count_ + 2; ++id) {
-      const Eigen::Vector3d p = position(id);
-      clearance_[static_cast<std::size_t>(id)] = world.inWorkspace(p) ? world.clearance(p).distance : -1.0;
-    }
+    clearance_.assign(static_cast<std::size_t>(count_) + 2, std::numeric_limits<double>::quiet_NaN());
   }
 
   int size() const { return count_ + 2; }
@@ -84,9 +80,20 @@ public:
     return min_ + resolution_ * Eigen::Vector3d(i, j, k);
   }
 
+  // The clearance of node id (-1 outside the workspace), computed when the search first asks:
+  // A* reaches a fraction of the nodes.
+  double clearance(int id) const {
+    double& c = clearance_[static_cast<std::size_t>(id)];
+    if (std::isnan(c)) {
+      const Eigen::Vector3d p = position(id);
+      c = world_.inWorkspace(p) ? world_.clearance(p).distance : -1.0;
+    }
+    return c;
+  }
+
   // Two free balls that overlap cover the segment between their centres.
   bool edgeFree(int u, int v) const {
-    const double cu = clearance_[static_cast<std::size_t>(u)], cv = clearance_[static_cast<std::size_t>(v)];
+    const double cu = clearance(u), cv = clearance(v);
     if (cu <= 0 || cv <= 0) return false;
     const Eigen::Vector3d pu = position(u), pv = position(v);
     return cu + cv > (pu - pv).norm() || world_.segmentFree(pu, pv);
@@ -128,7 +135,7 @@ private:
   double resolution_;
   Eigen::Vector3i n_;
   int count_{0};
-  std::vector<double> clearance_;
+  mutable std::vector<double> clearance_;  // NaN: not computed yet
 };
 
 // A* from a to b over the grid (straight-line distance to b as the heuristic); empty when b

@@ -501,7 +501,10 @@ TEST(Presets, EachChangesOnlyItsOptionsAndFastRunsElevenSinglePasses) {
   EXPECT_EQ(fast.horizon, d.horizon);
   const s::SamplerOptions& general = s::samplerPreset("general").options;
   EXPECT_EQ(general.cost_weight_collision.value_or(-1), 0.003);
-  EXPECT_EQ(general.collision_margin, 0.015);
+  EXPECT_EQ(general.collision_margin, 0.02);
+  EXPECT_EQ(general.start_noise, 0.3);
+  EXPECT_TRUE(general.route_start);
+  EXPECT_NO_THROW(s::validate(general));
   EXPECT_EQ(general.steps, d.steps);
   EXPECT_FALSE(s::samplerPreset("loop").options.prefer_short);
   EXPECT_EQ(s::samplerPreset("paper").options.guidance_scale, 1.2);

@@ -90,10 +90,13 @@ TEST(ValidityScene, TheCheckersInvalidCellsBecomeBoxes) {
 TEST(DdpPlannerAnyScene, PlansAroundTheUsersObstaclesFromItsValidityCheckerAlone) {
   const auto ss = userSetup();
   auto ddp = std::make_shared<planner::DdpPlanner>(ss->getSpaceInformation(), priorDirectory());
-  // A model of any scene starts from the preset general's collision cost.
+  // A model of any scene starts from the preset general: its collision cost and its start from
+  // the scene's route.
   ASSERT_TRUE(ddp->getSamplerOptions().cost_weight_collision.has_value());
   EXPECT_EQ(*ddp->getSamplerOptions().cost_weight_collision, 0.003);
-  EXPECT_EQ(ddp->getSamplerOptions().collision_margin, 0.015);
+  EXPECT_EQ(ddp->getSamplerOptions().collision_margin, 0.02);
+  EXPECT_EQ(ddp->getSamplerOptions().start_noise, 0.3);
+  EXPECT_TRUE(ddp->getSamplerOptions().route_start);
   ASSERT_TRUE(ddp->params().setParams({{"strategy", "cg"}, {"horizon", "48"}, {"samples", "8"}, {"steps", "20"},
                                        {"harmonize", "0"}, {"start_repeats", "2"}, {"goal_repeats", "2"}, {"seed", "1"}}));
   ss->setPlanner(ddp);

@@ -334,6 +334,54 @@ TEST(Sampler, LittleStartNoiseKeepsTheStraightSegment) {
   EXPECT_LT(little, 0.5 * full) << "from the segment " << little << " m, from noise " << full << " m";
 }
 
+TEST(Sampler, LittleStartNoiseFromTheRouteGoesAroundTheObstacle) {
+  // route_start: the warm start is the scene's shortest route, which keeps route_clearance (here
+  // over scn1's cuboid, top at z 0.45); at the chain's last step it stays. From the straight
+  // segment (route_start off) every path runs through the cuboid.
+  auto& f = fixture();
+  auto o = smallOptions(sampling::Strategy::CfgDense);
+  o.start_noise = 0.001;  // step 0 of the tiny model's 50
+  o.harmonize = 0;
+  const auto straight = f.sampler.sample(f.start, f.goal, o);
+  for (const auto& m : straight.metrics) EXPECT_FALSE(m.valid);
+  o.route_start = true;
+  const auto routed = f.sampler.sample(f.start, f.goal, o);
+  ASSERT_EQ(routed.paths.size(), 3u);
+  for (std::size_t b = 0; b < routed.paths.size(); ++b) {
+    const auto& m = routed.metrics[b];
+    EXPECT_TRUE(m.valid) << "sample " << b;
+    EXPECT_GT(m.min_clearance, 0.01) << "sample " << b;  // the route's 2.5 cm, nudged by the last step
+    double highest = 0;
+    for (const auto& pose : routed.paths[b]) highest = std::max(highest, pose.position.z());
+    EXPECT_GT(highest, 0.45 + 0.02) << "sample " << b;
+    EXPECT_LT((routed.paths[b].back().position - f.goal.position).norm(), 1e-9);
+  }
+  // Without the clearance the route touches the cuboid's edges.
+  o.route_clearance = 0.0;
+  const auto touching = f.sampler.sample(f.start, f.goal, o);
+  double nearest = 1.0;
+  for (const auto& m : touching.metrics) nearest = std::min(nearest, m.min_clearance);
+  EXPECT_LT(nearest, 0.005);
+}
+
+TEST(Sampler, EveryStateLiesInTheWorkspace) {
+  // A state beyond a face of the workspace is invalid whatever its clearance: the decoded paths
+  // keep to the workspace box, where an untrained network's paths from a corner would leave it.
+  auto& f = fixture();
+  auto o = smallOptions(sampling::Strategy::CfgDense);
+  o.samples = 8;
+  const geometry::Pose corner{Eigen::Vector3d(0.3, -0.25, 0.6), Eigen::Quaterniond::Identity()};
+  const geometry::Pose edge{Eigen::Vector3d(0.5, 0.25, 0.46), Eigen::Quaterniond::Identity()};
+  ompl_ddp::testing::TempDir dir("outside");
+  model::train(ompl_ddp::testing::tinyTrainOptions(tinyModels().data, dir.file("dense.ckpt"), scene::RewardType::Dense, 1));
+  const sampling::DiffusionSampler sampler(f.world, sampling::ModelSet::loadDirectory(dir.path().string(), f.scene));
+  for (const auto& path : sampler.sample(corner, edge, o).paths) {
+    for (const auto& pose : path) {
+      EXPECT_TRUE(f.world->inWorkspace(pose.position)) << pose.position.transpose();
+    }
+  }
+}
+
 TEST(Sampler, SystematicResamplingTakesEachSampleInProportionToItsWeight) {
   using V = std::vector<std::int64_t>;
   EXPECT_EQ(sampling::systematicResample({1, 0, 3, 0, 1}, 0.5), (V{0, 2, 2, 2, 4}));  // n w / sum copies each
@@ -438,6 +486,10 @@ TEST(SamplerOptions, ImpossibleValuesAreRefusedWithTheirName) {
   EXPECT_NE(message([](auto& o) { o.eta = 2; }).find("eta must be in [0, 1]"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.harmonize = 21; }).find("harmonize must be in [0, 20], got 21"), std::string::npos);
   EXPECT_NE(message([](auto& o) { o.start_noise = 0; }).find("start_noise must be in [0.001, 1], got 0"), std::string::npos);
+  EXPECT_NE(message([](auto& o) { o.route_start = true; }).find("route_start needs start_noise < 1"), std::string::npos);
+  EXPECT_NE(message([](auto& o) { o.route_clearance = -0.01; }).find("route_clearance must be in [0, 0.2], got -0.01"),
+            std::string::npos);
+  EXPECT_EQ(message([](auto& o) { o.route_start = true; o.start_noise = 0.3; }), "no error");
   EXPECT_EQ(message([](auto&) {}), "no error");
 }
 

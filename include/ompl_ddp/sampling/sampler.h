@@ -63,6 +63,8 @@ struct SamplerOptions {
   bool retime{false};
   bool prefer_short{true};
   double start_noise{1.0};
+  bool route_start{false};
+  double route_clearance{0.025};
   int harmonize{3};
   double steer{200.0};
   bool distilled{false};
