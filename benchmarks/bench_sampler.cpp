@@ -8,7 +8,8 @@
 // and the GFLOP/s they ran at in the network's own time; peak/ measures this machine's float32
 // matrix product and the Eq-Net's convolution through libtorch, the ceiling those GFLOP/s are a
 // fraction of (docs/SPEED.md); encoding/ the general model's scene encoding of a validity
-// checker (docs/GENERAL.md).
+// checker and route/ the route its preset starts from (docs/GENERAL.md); with
+// OMPL_DDP_MODELS=models/general, query/cfg-dense/general and /general-fast.
 // Run: build/benchmarks/bench_sampler [--benchmark_repetitions=5] [--benchmark_filter=query/]
 // Environment: OMPL_DDP_MODELS (default models/scn1), OMPL_DDP_SCENE (default config/scenes/scn1.yaml).
 #include <benchmark/benchmark.h>
@@ -21,6 +22,7 @@
 #include "ompl_ddp/model/compute.h"
 #include "ompl_ddp/planner/validity_scene.h"
 #include "ompl_ddp/scene/distance_grid.h"
+#include "ompl_ddp/scene/shortest_path.h"
 #include "ompl_ddp/sampling/option_table.h"
 #include "ompl_ddp/sampling/sampler.h"
 
@@ -145,6 +147,25 @@ void encodeDistanceGrid(benchmark::State& state) {
   }
 }
 
+// The route the preset general starts from (sampling::SamplerOptions::route_start), scn1's
+// across query keeping 2.5 cm: on the 1 cm distance grid a model with scene input holds, and by
+// FCL in the scene inflated by 2.5 cm (the route of a model without scene input).
+void routeOnGrid(benchmark::State& state) {
+  const scene::CollisionWorld world(scene::loadScene(OMPL_DDP_SOURCE_DIR "/config/scenes/scn1.yaml"));
+  const auto grid = scene::DistanceGrid::fromWorld(world, world.scene().workspace_min, world.scene().workspace_max, 0.01);
+  std::size_t vertices = 0;
+  for (auto _ : state) vertices = scene::gridRoute(grid, world, {0.4, -0.2, 0.35}, {0.4, 0.2, 0.35}, 0.025).size();
+  state.counters["vertices"] = static_cast<double>(vertices);
+}
+
+void routeByFcl(benchmark::State& state) {
+  scene::Scene inflated = scene::loadScene(OMPL_DDP_SOURCE_DIR "/config/scenes/scn1.yaml");
+  inflated.end_effector_radius += 0.025;
+  std::size_t vertices = 0;
+  for (auto _ : state) vertices = scene::shortestPath(scene::CollisionWorld(inflated), {0.4, -0.2, 0.35}, {0.4, 0.2, 0.35}).size();
+  state.counters["vertices"] = static_cast<double>(vertices);
+}
+
 void add(const std::string& name, const Query& q, int iterations = 0) {
   auto* b = benchmark::RegisterBenchmark(name.c_str(), planQuery, q)->Unit(benchmark::kMillisecond)->UseRealTime();
   if (iterations > 0) b->Iterations(iterations);
@@ -183,6 +204,14 @@ int main(int argc, char** argv) {
     q.harmonize = 0;
     add("query/cfg-dense/distilled/harmonize:0", q);
   }
+  if (setup().sampler->models().anyScene()) {
+    // A model of any scene (OMPL_DDP_MODELS=models/general): the presets general and general-fast.
+    for (const char* preset : {"general", "general-fast"}) {
+      Query q;
+      q.preset = preset;
+      add(std::string("query/cfg-dense/") + preset, q);
+    }
+  }
   add("query/cfg-dense+cg/steps:200", Query{sampling::Strategy::CfgDenseCg, 200}, 5);
   for (int h : {32, 64, 128, 256}) {
     Query q;
@@ -196,6 +225,8 @@ int main(int argc, char** argv) {
   }
   benchmark::RegisterBenchmark("encoding/scene-from-validity-checker", encodeFromChecker)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("encoding/distance-grid", encodeDistanceGrid)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("route/grid", routeOnGrid)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("route/fcl", routeByFcl)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("peak/matmul:1024", peakMatmul)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
   benchmark::RegisterBenchmark("peak/conv1d:64ch-k5", peakConv)->Args({10, 129})->Args({64, 1024})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
   benchmark::RunSpecifiedBenchmarks();

@@ -51,6 +51,17 @@ planner_configs:
     harmonize: 1
     guidance_scale: 1
     late_guidance_scale: 1
+  DDPGeneralFast:                      # the preset general-fast: models/general from the scene's route, 7 passes of n paths (docs/GENERAL.md)
+    type: ompl_ddp::planner::DdpPlanner
+    model_dir: models/general
+    cost_weight_collision: 0.003
+    collision_margin: 0.02
+    start_noise: 0.3
+    route_start: 1
+    steps: 4
+    harmonize: 1
+    guidance_scale: 1
+    late_guidance_scale: 1
   RRTstarSeeded:
     type: ompl_ddp::planner::SeededRRTstar
     diffusion_ratio: 0.5                # fraction of samples drawn from the diffusion paths

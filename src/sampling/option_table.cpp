@@ -77,6 +77,15 @@ SamplerOptions generalOptions() {
   return o;
 }
 
+SamplerOptions generalFastOptions() {
+  SamplerOptions o = generalOptions();
+  o.guidance_scale = 1.0;  // the conditioned pass alone, 4 steps with 1 harmonizing pass: 7 passes of n
+  o.late_guidance_scale = 1.0;
+  o.steps = 4;
+  o.harmonize = 1;
+  return o;
+}
+
 SamplerOptions fastOptions() {
   SamplerOptions o;
   o.guidance_scale = 1.0;  // the conditioned pass alone: one pass of n a step
@@ -101,6 +110,10 @@ const std::vector<SamplerPreset> kPresets{
     {"general", "a model of any scene (models/general; DdpPlanner's default with one): from the scene's shortest route noised to 0.3 of the "
      "chain, a light collision cost (w_c 0.003 below 2 cm)",
      generalOptions()},
+    {"general-fast",
+     "the preset general in 7 network passes of n (w = 1, 4 steps with 1 harmonizing pass) instead of 45 of 2n: from the route the "
+     "model only smooths it",
+     generalFastOptions()},
     {"fast", "fewer passes: no guidance (w = 1, one pass a step), 6 steps with 1 harmonizing pass; about 7x faster, less valid in wall",
      fastOptions()},
     {"distilled",

@@ -408,16 +408,26 @@ struct ReverseRun {
   }
 
   // SamplerOptions::route_start: the pinned states of cond with the free ones spread evenly
-  // along the scene's shortest route, orientations slerped by progress. The route keeps
+  // along a route through the scene, orientations slerped by progress. The route keeps
   // route_clearance beyond the margin the paths must keep where start and goal allow it, else
-  // the margin, else it only avoids the obstacles; the straight segment when there is none.
+  // the margin, else it only avoids the obstacles; the straight segment when there is none. A
+  // model with scene input finds it on its distance grid (scene::gridRoute, milliseconds), the
+  // others (and a route the grid misses, through a gap narrower than its spacing) by
+  // scene::shortestPath with FCL (tens of milliseconds).
   torch::Tensor routeSegment() const {
+    std::vector<double> keeps{o.margin + o.route_clearance};
+    if (o.route_clearance > 0) keeps.push_back(o.margin);
+    if (o.margin > 0) keeps.push_back(0.0);
     std::vector<Eigen::Vector3d> route;
-    for (const double keep : {o.margin + o.route_clearance, o.margin}) {
-      if (keep <= 0 || !route.empty()) continue;
-      scene::Scene wide = world.scene();
-      wide.end_effector_radius += keep;
-      route = scene::shortestPath(scene::CollisionWorld(wide), start.position, goal.position);
+    for (const double keep : keeps) {
+      if (!route.empty()) break;
+      if (grid) {
+        route = scene::gridRoute(*grid, world, start.position, goal.position, keep);
+      } else if (keep > 0) {
+        scene::Scene wide = world.scene();
+        wide.end_effector_radius += keep;
+        route = scene::shortestPath(scene::CollisionWorld(wide), start.position, goal.position);
+      }
     }
     if (route.size() < 2) route = scene::shortestPath(world, start.position, goal.position);
     if (route.size() < 2) return straightSegment(cond, o.start_repeats, o.goal_repeats);

@@ -1,6 +1,8 @@
 #include "ompl_ddp/scene/shortest_path.h"
 
 #include <cmath>
+#include <algorithm>
+#include <array>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -212,6 +214,117 @@ std::optional<double> shortestPathLength(const CollisionWorld& world, const Eige
   const auto path = shortestPath(world, a, b, options);
   if (path.empty()) return std::nullopt;
   return polylineLength(path);
+}
+
+namespace {
+
+// The grid's interpolated distance stays above `keep` at every point of the segment, sampled at a
+// quarter of the smallest spacing.
+bool segmentKeeps(const DistanceGrid& grid, const Eigen::Vector3d& p, const Eigen::Vector3d& q, double keep) {
+  const double step = 0.25 * grid.spacing().minCoeff();
+  const int pieces = std::max(1, static_cast<int>(std::ceil((q - p).norm() / step)));
+  for (int i = 0; i <= pieces; ++i) {
+    if (grid.distance(p + (q - p) * (static_cast<double>(i) / pieces)) <= keep) return false;
+  }
+  return true;
+}
+
+bool insideBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  return (p.array() >= lo.array() - 1e-12).all() && (p.array() <= hi.array() + 1e-12).all();
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> gridRoute(const DistanceGrid& grid, const CollisionWorld& world, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, double clearance) {
+  if (grid.empty()) return {};
+  const Eigen::Vector3d& lo = grid.lower();
+  const Eigen::Vector3d& h = grid.spacing();
+  const std::array<int, 3>& n = grid.size();
+  if (!insideBox(a, lo, grid.upper()) || !insideBox(b, lo, grid.upper()) || !world.inWorkspace(a) || !world.inWorkspace(b)) return {};
+  const double end_keep = 1e-4;  // the segments from a and to b need only be free
+  if (segmentKeeps(grid, a, b, std::min({clearance, grid.distance(a), grid.distance(b)}) - end_keep)) return {a, b};
+
+  const int count = n[0] * n[1] * n[2];
+  const int start = count, goal = count + 1;
+  const auto position = [&](int id) -> Eigen::Vector3d {
+    if (id == start) return a;
+    if (id == goal) return b;
+    return lo + Eigen::Vector3d((id % n[0]) * h.x(), ((id / n[0]) % n[1]) * h.y(), (id / (n[0] * n[1])) * h.z());
+  };
+  const auto value = [&](int id) { return static_cast<double>(grid.values()[static_cast<std::size_t>(id)]); };
+  const auto usable = [&](int id) { return value(id) > clearance && world.inWorkspace(position(id)); };
+  // The grid points within two spacings of p that a free segment joins to it.
+  const auto joined = [&](const Eigen::Vector3d& p) {
+    std::vector<int> out;
+    const Eigen::Vector3d g = (p - lo).cwiseQuotient(h);
+    for (int k = static_cast<int>(std::floor(g.z())) - 1; k <= static_cast<int>(std::floor(g.z())) + 2; ++k) {
+      for (int j = static_cast<int>(std::floor(g.y())) - 1; j <= static_cast<int>(std::floor(g.y())) + 2; ++j) {
+        for (int i = static_cast<int>(std::floor(g.x())) - 1; i <= static_cast<int>(std::floor(g.x())) + 2; ++i) {
+          if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) continue;
+          const int id = i + n[0] * (j + n[1] * k);
+          if (usable(id) && segmentKeeps(grid, p, position(id), end_keep)) out.push_back(id);
+        }
+      }
+    }
+    return out;
+  };
+  const std::vector<int> near_a = joined(a), near_b = joined(b);
+  if (near_a.empty() || near_b.empty()) return {};
+  std::vector<char> ends_at_b(static_cast<std::size_t>(count), 0);
+  for (int id : near_b) ends_at_b[static_cast<std::size_t>(id)] = 1;
+
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> dist(static_cast<std::size_t>(count) + 2, kInf);
+  std::vector<int> parent(static_cast<std::size_t>(count) + 2, -1);
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  const auto relax = [&](int u, int v) {
+    const double d = dist[static_cast<std::size_t>(u)] + (position(u) - position(v)).norm();
+    if (d < dist[static_cast<std::size_t>(v)]) {
+      dist[static_cast<std::size_t>(v)] = d;
+      parent[static_cast<std::size_t>(v)] = u;
+      open.push({d + (position(v) - b).norm(), v});
+    }
+  };
+  dist[static_cast<std::size_t>(start)] = 0;
+  for (int v : near_a) relax(start, v);
+  while (!open.empty()) {
+    const auto [f, u] = open.top();
+    open.pop();
+    if (u == goal) break;
+    if (f > dist[static_cast<std::size_t>(u)] + (position(u) - b).norm() + 1e-12) continue;  // stale entry
+    if (ends_at_b[static_cast<std::size_t>(u)]) relax(u, goal);
+    const int i = u % n[0], j = (u / n[0]) % n[1], k = u / (n[0] * n[1]);
+    const double du = value(u);
+    for (int dk = -1; dk <= 1; ++dk) {
+      for (int dj = -1; dj <= 1; ++dj) {
+        for (int di = -1; di <= 1; ++di) {
+          const int ii = i + di, jj = j + dj, kk = k + dk;
+          if ((di | dj | dk) == 0 || ii < 0 || jj < 0 || kk < 0 || ii >= n[0] || jj >= n[1] || kk >= n[2]) continue;
+          const int v = ii + n[0] * (jj + n[1] * kk);
+          const double half = 0.5 * Eigen::Vector3d(di * h.x(), dj * h.y(), dk * h.z()).norm();
+          if (usable(v) && std::min(du, value(v)) - half > clearance) relax(u, v);
+        }
+      }
+    }
+  }
+  if (parent[static_cast<std::size_t>(goal)] < 0) return {};
+  std::vector<Eigen::Vector3d> path;
+  for (int v = goal; v >= 0; v = parent[static_cast<std::size_t>(v)]) path.insert(path.begin(), position(v));
+
+  // Greedy shortcutting: from each kept vertex to the farthest later one the clearance allows.
+  std::vector<double> keep(path.size());
+  for (std::size_t i = 0; i < path.size(); ++i) keep[i] = std::min(clearance, grid.distance(path[i]) - end_keep);
+  std::vector<Eigen::Vector3d> out{path.front()};
+  std::size_t i = 0;
+  while (i + 1 < path.size()) {
+    std::size_t j = path.size() - 1;
+    while (j > i + 1 && !segmentKeeps(grid, path[i], path[j], std::min(keep[i], keep[j]))) --j;
+    out.push_back(path[j]);
+    i = j;
+  }
+  return out;
 }
 
 }  // namespace ompl_ddp::scene

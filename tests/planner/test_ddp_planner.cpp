@@ -497,6 +497,15 @@ TEST(DdpPlanner, TheExampleParameterFileConfiguresEveryPlannerItNames) {
   sampling::SamplerOptions preset = sampling::samplerPreset("distilled").options;
   preset.seed = distilled.getSamplerOptions().seed;
   EXPECT_EQ(nlohmann::json(distilled.getSamplerOptions()).dump(), nlohmann::json(preset).dump());
+  // The entry DDPGeneralFast is the preset general-fast with the shipped general model.
+  auto general_fast = planner::readPlannerConfig(file, "DDPGeneralFast").parameters;
+  EXPECT_EQ(general_fast["model_dir"], "models/general");
+  general_fast["model_dir"] = tp::sourcePath("models/general");
+  planner::DdpPlanner any_scene(si);
+  EXPECT_TRUE(any_scene.params().setParams(general_fast));
+  preset = sampling::samplerPreset("general-fast").options;
+  preset.seed = any_scene.getSamplerOptions().seed;
+  EXPECT_EQ(nlohmann::json(any_scene.getSamplerOptions()).dump(), nlohmann::json(preset).dump());
   try {
     planner::readPlannerConfig(file, "BITstar");
     FAIL() << "no such entry";

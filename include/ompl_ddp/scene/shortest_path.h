@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "ompl_ddp/scene/distance_grid.h"
 #include "ompl_ddp/scene/world.h"
 
 namespace ompl_ddp::scene {
@@ -28,5 +29,17 @@ std::vector<Eigen::Vector3d> shortestPath(const CollisionWorld& world, const Eig
 /// Length of shortestPath (metres), or nullopt when there is none.
 std::optional<double> shortestPathLength(const CollisionWorld& world, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                          const ShortestPathOptions& options = {});
+
+/// A route from a to b that keeps `clearance` (m) from the obstacles, found on a distance grid of
+/// the scene alone (no collision query: a few milliseconds where shortestPath takes tens). A*
+/// over the grid points inside `world`'s workspace whose distance exceeds the clearance (26
+/// neighbours; an edge where both ends exceed it by half its length, so that every point of it
+/// keeps the clearance as far as the grid's samples tell), a and b joined to the points near them
+/// by segments that stay free, then greedy shortcutting by the grid's interpolated distance, which
+/// keeps the clearance (or, on a segment from a or b nearer than that, the nearer end's). Not the
+/// shortest path: a warm start for the sampler. Empty when a or b lies outside the grid or the
+/// workspace, or no route keeps the clearance.
+std::vector<Eigen::Vector3d> gridRoute(const DistanceGrid& grid, const CollisionWorld& world, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, double clearance);
 
 }  // namespace ompl_ddp::scene
