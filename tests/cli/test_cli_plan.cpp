@@ -505,6 +505,16 @@ TEST(Presets, EachChangesOnlyItsOptionsAndFastRunsElevenSinglePasses) {
   EXPECT_EQ(general.start_noise, 0.3);
   EXPECT_TRUE(general.route_start);
   EXPECT_NO_THROW(s::validate(general));
+  // general-fast: the preset general in 7 single passes.
+  const s::SamplerOptions& general_fast = s::samplerPreset("general-fast").options;
+  EXPECT_EQ(general_fast.steps, 4);
+  EXPECT_EQ(general_fast.harmonize, 1);
+  EXPECT_EQ(general_fast.guidance_scale, 1.0);
+  EXPECT_EQ(general_fast.late_guidance_scale, 1.0);
+  EXPECT_TRUE(general_fast.route_start);
+  EXPECT_EQ(general_fast.start_noise, general.start_noise);
+  EXPECT_EQ(general_fast.cost_weight_collision, general.cost_weight_collision);
+  EXPECT_EQ(general_fast.collision_margin, general.collision_margin);
   EXPECT_EQ(general.steps, d.steps);
   EXPECT_FALSE(s::samplerPreset("loop").options.prefer_short);
   EXPECT_EQ(s::samplerPreset("paper").options.guidance_scale, 1.2);
@@ -519,7 +529,7 @@ TEST(Presets, EachChangesOnlyItsOptionsAndFastRunsElevenSinglePasses) {
   r = runCommand(ddp("plan --scene " + sourcePath("config/scenes/scn1.yaml") + " --models " + tinyModels().dir +
                      " --query across --preset quick"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("known: default, paper, loop, general, fast, distilled"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("known: default, paper, loop, general, general-fast, fast, distilled"), std::string::npos) << r.output;
   const s::SamplerOptions& distilled = s::samplerPreset("distilled").options;
   EXPECT_TRUE(distilled.distilled);
   EXPECT_EQ(distilled.steps, 4);
