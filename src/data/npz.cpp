@@ -17,7 +17,8 @@ void put32(std::string& out, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
 }
 std::uint32_t get(const std::string& s, std::size_t at, int bytes, const std::string& what) {
-  if (at + static_cast<std::size_t>(bytes) > s.size()) throw FormatError(what + ": truncated zip archive");
+  // Written so that no offset read from the file (up to 2^64 - 1) can wrap the sum.
+  if (at > s.size() || s.size() - at < static_cast<std::size_t>(bytes)) throw FormatError(what + ": truncated zip archive");
   std::uint32_t v = 0;
   for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(s[at + static_cast<std::size_t>(i)]);
   return v;
@@ -245,7 +246,9 @@ NpzMembers decodeNpz(const std::string& bytes, const std::string& what) {
     // Zip64 end of central directory locator sits right before the classic record.
     if (eocd < 20 || get(bytes, eocd - 20, 4, what) != 0x07064b50) throw FormatError(what + ": corrupt zip64 archive");
     const std::uint64_t z64 = get64(bytes, eocd - 12, what);
-    if (z64 + 56 > bytes.size() || get(bytes, z64, 4, what) != 0x06064b50) throw FormatError(what + ": corrupt zip64 archive");
+    if (z64 > bytes.size() || bytes.size() - z64 < 56 || get(bytes, z64, 4, what) != 0x06064b50) {
+      throw FormatError(what + ": corrupt zip64 archive");
+    }
     count = get64(bytes, z64 + 32, what);
     central_at = get64(bytes, z64 + 48, what);
   }
@@ -261,7 +264,7 @@ NpzMembers decodeNpz(const std::string& bytes, const std::string& what) {
     const std::size_t extra_len = get(bytes, at + 30, 2, what);
     const std::size_t comment_len = get(bytes, at + 32, 2, what);
     std::uint64_t local = get(bytes, at + 42, 4, what);
-    if (at + 46 + name_len > bytes.size()) throw FormatError(what + ": truncated central directory");
+    if (bytes.size() - at < 46 + name_len) throw FormatError(what + ": truncated central directory");  // at < size: read above
     const std::string name = bytes.substr(at + 46, name_len);
     // Zip64 extra field: the 64-bit values present are those whose 32-bit field is 0xffffffff.
     std::size_t x = at + 46 + name_len;
@@ -283,7 +286,7 @@ NpzMembers decodeNpz(const std::string& bytes, const std::string& what) {
     if (csize != usize) throw FormatError(what + ": member '" + name + "' has inconsistent sizes");
     if (get(bytes, local, 4, what) != 0x04034b50) throw FormatError(what + ": corrupt local header of '" + name + "'");
     const std::size_t data_at = local + 30 + get(bytes, local + 26, 2, what) + get(bytes, local + 28, 2, what);
-    if (data_at + csize > bytes.size()) throw FormatError(what + ": member '" + name + "' is truncated");
+    if (data_at > bytes.size() || bytes.size() - data_at < csize) throw FormatError(what + ": member '" + name + "' is truncated");
     std::string data = bytes.substr(data_at, csize);
     if (crc(data) != c) throw FormatError(what + ": member '" + name + "' fails its CRC-32 check (corrupt file)");
     members[name] = std::move(data);

@@ -40,3 +40,15 @@ TEST(Npz, RoundTripWithCrcCheck) {
   EXPECT_THROW(decodeNpz(zip.substr(0, zip.size() / 2), "z"), FormatError);
   EXPECT_THROW(decodeNpz("PK", "z"), FormatError);
 }
+
+// Found by fuzz_dataset: a zip64 locator whose offset (0xf8ffff...) makes offset + length wrap
+// past 2^64; every offset read from the file is checked without adding to it.
+TEST(Npz, OffsetsNearTwoToTheSixtyFourAreRefusedNotWrapped) {
+  const std::string bytes("\x50\x4b\x03\x04\x5b\x00\x6e\x73\x65\x00\x79\x50\x4b\x06\x07\x70\x00\xfa\x00\xff\xff\xff\xff\xff\xff\xff\xff\x2e\x6e\x70\x79\x50\x4b\x05\x06\x00\xff\xff\xff\xff\xfa\xff\xff\xf8\x00\xa2\xa2\xa2\x24\xa2\xa2\xa2\xa2\x00\x00", 55);
+  try {
+    decodeNpz(bytes, "f.npz");
+    FAIL() << "accepted";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("f.npz: corrupt zip64 archive"), std::string::npos) << e.what();
+  }
+}
